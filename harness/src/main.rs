@@ -1,0 +1,2 @@
+//! The `sss` command line.
+fn main() {}

@@ -1,0 +1,61 @@
+//! Free flight between events in a homogeneous medium (SPEC §3): exponential distances.
+
+/// Samples a free-flight distance `t = −ln(1 − ξ)/σt` for ξ in [0, 1), computed as
+/// `−log1p(−ξ)/σt`.
+///
+/// `1 − ξ` lies in (0, 1] for ξ in [0, 1), so t is finite and ≥ 0 (t = 0 at ξ = 0; at the
+/// largest f32 below 1, t = 24 ln 2 / σt ≈ 16.6/σt). ξ outside [0, 1) is clamped into it
+/// (NaN → 0); `sigma_t` must be > 0 (a valid `Medium` guarantees it), otherwise the
+/// result is `f32::MAX` (no interaction: the flight leaves any finite medium).
+///
+/// See also [`transmittance`] and [`free_flight_pdf`].
+#[must_use]
+pub fn sample_free_flight(sigma_t: f32, xi: f32) -> f32 {
+    if !(sigma_t > 0.0) {
+        return f32::MAX;
+    }
+    // ln(1 − ξ) as log1p(−ξ): exact to an ulp for small ξ, where 1 − ξ would round.
+    let xi = if xi > 0.0 {
+        if xi < 1.0 {
+            xi
+        } else {
+            1.0 - f32::EPSILON * 0.5
+        }
+    } else {
+        0.0
+    };
+    let t = -libm::log1pf(-xi) / sigma_t;
+    if t < f32::MAX {
+        t + 0.0
+    } else {
+        f32::MAX
+    }
+}
+
+/// Transmittance `T(t) = exp(−σt t)`, in [0, 1]; 1 at t ≤ 0 (NaN t → 1), 0 for t = ∞.
+#[must_use]
+pub fn transmittance(sigma_t: f32, t: f32) -> f32 {
+    if !(t > 0.0) {
+        return 1.0;
+    }
+    libm::expf(-sigma_t * t)
+}
+
+/// Density of the sampled distance, `pdf(t) = σt exp(−σt t)` [1/length]; 0 for t < 0.
+#[must_use]
+pub fn free_flight_pdf(sigma_t: f32, t: f32) -> f32 {
+    if t < 0.0 {
+        return 0.0;
+    }
+    sigma_t * transmittance(sigma_t, t)
+}
+
+/// The ξ that [`sample_free_flight`] maps to `t`: the CDF `1 − exp(−σt t)`, via expm1 so
+/// that short flights keep their digits. In [0, 1]; 0 for t ≤ 0.
+#[must_use]
+pub fn invert_free_flight(sigma_t: f32, t: f32) -> f32 {
+    if !(t > 0.0) {
+        return 0.0;
+    }
+    -libm::expm1f(-sigma_t * t)
+}

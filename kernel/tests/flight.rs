@@ -1,0 +1,51 @@
+//! SPEC §3: free flight.
+
+use sss_kernel::flight::{free_flight_pdf, invert_free_flight, sample_free_flight, transmittance};
+use sss_kernel::rng::{stream, unit_f32};
+
+#[test]
+fn free_flight_is_finite_at_both_ends_of_xi() {
+    assert_eq!(sample_free_flight(2.0, 0.0).to_bits(), 0.0_f32.to_bits());
+    let largest = f32::from_bits(0x3f7f_ffff);
+    let t = sample_free_flight(2.0, largest);
+    assert!((t - 24.0 * std::f32::consts::LN_2 / 2.0).abs() < 1e-5, "{t}");
+    for xi in [f32::NAN, -1.0, 1.0, 7.0] {
+        assert!(sample_free_flight(1.0, xi).is_finite());
+    }
+    assert_eq!(sample_free_flight(0.0, 0.5), f32::MAX);
+}
+
+#[test]
+fn free_flight_mean_is_the_mean_free_path() {
+    let sigma_t = 2.5_f32;
+    let mut rng = stream(7, 0);
+    let n = 200_000;
+    let (mut sum, mut sum2) = (0.0_f64, 0.0_f64);
+    for _ in 0..n {
+        let t = f64::from(sample_free_flight(sigma_t, unit_f32(&mut rng)));
+        sum += t;
+        sum2 += t * t;
+    }
+    let mean = sum / n as f64;
+    let stderr = ((sum2 / n as f64 - mean * mean) / n as f64).sqrt();
+    let expected = 1.0 / f64::from(sigma_t);
+    assert!(
+        (mean - expected).abs() < 4.0 * stderr,
+        "{mean} vs {expected} ± {stderr}"
+    );
+}
+
+#[test]
+fn transmittance_pdf_and_inverse_agree() {
+    let sigma_t = 1.7_f32;
+    for xi in [0.0_f32, 1e-7, 0.1, 0.5, 0.9, 0.999_99] {
+        let t = sample_free_flight(sigma_t, xi);
+        let back = invert_free_flight(sigma_t, t);
+        assert!((back - xi).abs() <= 2e-6 * xi.max(1e-3), "{xi} -> {t} -> {back}");
+        let pdf = free_flight_pdf(sigma_t, t);
+        assert!((pdf - sigma_t * transmittance(sigma_t, t)).abs() <= 1e-6);
+    }
+    assert_eq!(transmittance(1.0, 0.0), 1.0);
+    assert_eq!(transmittance(1.0, f32::INFINITY), 0.0);
+    assert_eq!(free_flight_pdf(1.0, -1.0), 0.0);
+}

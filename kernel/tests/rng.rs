@@ -1,0 +1,69 @@
+//! SPEC §8: streams and unit floats.
+
+use sss_kernel::rng::{stream, unit_f32, unit_f64};
+use sss_kernel::Rng;
+
+#[test]
+fn distinct_stream_indices_give_distinct_sequences() {
+    let first = |seed, index| {
+        let mut s = stream(seed, index);
+        [s.next_u64(), s.next_u64(), s.next_u64()]
+    };
+    let mut seen = std::collections::HashSet::new();
+    for seed in 0..4 {
+        for index in 0..256 {
+            assert!(seen.insert(first(seed, index)), "seed {seed} index {index}");
+        }
+    }
+    assert_eq!(first(1, 2), first(1, 2));
+}
+
+/// Value stability: these bits are part of the contract (SPEC §8). A change here is a
+/// value-breaking change that must be announced in the changelog.
+#[test]
+fn value_stability_of_stream_zero() {
+    let mut s = stream(0, 0);
+    let words: Vec<u64> = (0..4).map(|_| s.next_u64()).collect();
+    assert_eq!(
+        words,
+        [
+            0x5317_5d61_490b_23df,
+            0x61da_6f3d_c380_d507,
+            0x5c0f_df91_ec9a_7bfc,
+            0x02ee_bf8c_3bbe_5e1a
+        ]
+    );
+    let mut s = stream(2005, 42);
+    let floats: Vec<u32> = (0..4).map(|_| unit_f32(&mut s).to_bits()).collect();
+    assert_eq!(floats, [0x3f6d_75fb, 0x3f04_ed35, 0x3d39_daa0, 0x3f65_2983]);
+    let doubles: Vec<u64> = (0..2).map(|_| unit_f64(&mut s).to_bits()).collect();
+    assert_eq!(doubles, [0x3feb_4787_ea03_95d7, 0x3fec_77ec_7cc9_d1d6]);
+}
+
+struct Fixed(u64);
+impl rand_core::TryRng for Fixed {
+    type Error = core::convert::Infallible;
+    fn try_next_u32(&mut self) -> Result<u32, Self::Error> {
+        Ok(self.0 as u32)
+    }
+    fn try_next_u64(&mut self) -> Result<u64, Self::Error> {
+        Ok(self.0)
+    }
+    fn try_fill_bytes(&mut self, _: &mut [u8]) -> Result<(), Self::Error> {
+        Ok(())
+    }
+}
+
+#[test]
+fn unit_floats_never_reach_one() {
+    let top = unit_f32(&mut Fixed(u64::MAX));
+    assert!(top < 1.0);
+    assert_eq!(top, 1.0 - 2.0_f32.powi(-24));
+    assert_eq!(unit_f32(&mut Fixed(0)), 0.0);
+    let top = unit_f64(&mut Fixed(u64::MAX));
+    assert!(top < 1.0);
+    assert_eq!(top, 1.0 - 2.0_f64.powi(-53));
+    // bits used: the top 24 of the u32
+    assert_eq!(unit_f32(&mut Fixed(0x0000_00ff)), 0.0);
+    assert_eq!(unit_f32(&mut Fixed(0x0000_0100)), 2.0_f32.powi(-24));
+}
