@@ -24,11 +24,13 @@ pub mod dipole;
 pub mod flight;
 pub mod frame;
 pub mod fresnel;
+pub mod geometry;
 pub mod hybrid;
 pub mod lambert_w;
 pub mod medium;
 pub mod phase;
 pub mod rng;
+pub mod walk;
 
 pub use glam::Vec3;
 pub use medium::{DiffuseFresnel, Medium, MediumError, MediumParameter};

@@ -1,0 +1,206 @@
+//! Exact analytic media: the half-space (E1, E3), the slab of finite thickness, and the
+//! wedge (E4). Each is a convex intersection of half-spaces, so the first outward plane
+//! crossing is the exit, and the distance to the surface is the least plane depth.
+
+use core::fmt;
+
+use glam::Vec3;
+
+use super::{Plane, Surface, SurfacePoint};
+
+/// First outward crossing of a convex intersection of half-spaces within `t_max`.
+fn convex_intersect(
+    planes: &[Plane],
+    origin: Vec3,
+    direction: Vec3,
+    t_max: f32,
+) -> Option<SurfacePoint> {
+    let mut best: Option<(f32, &Plane)> = None;
+    for plane in planes {
+        if let Some(t) = plane.exit_distance(origin, direction) {
+            if t <= t_max && best.is_none_or(|(b, _)| t < b) {
+                best = Some((t, plane));
+            }
+        }
+    }
+    best.map(|(t, plane)| {
+        // Snap the hit onto the plane so that the next segment starts exactly on it.
+        let point = plane.project(origin + direction * t).point;
+        SurfacePoint {
+            point,
+            normal: plane.normal,
+            distance: t,
+        }
+    })
+}
+
+/// Distance to the surface of a convex intersection: the least depth below any plane
+/// (exact for convex shapes, since an interior point's projection onto the nearest plane
+/// lies on that face).
+fn convex_closest(planes: &[Plane], point: Vec3) -> SurfacePoint {
+    let mut best = planes[0].project(point);
+    for plane in &planes[1..] {
+        let candidate = plane.project(point);
+        if candidate.distance < best.distance {
+            best = candidate;
+        }
+    }
+    best
+}
+
+fn convex_ball_is_free(planes: &[Plane], point: Vec3, radius: f32) -> bool {
+    planes.iter().all(|plane| plane.depth(point) >= radius)
+}
+
+/// The half-space `z ≤ 0` (surface z = 0, outward normal +z): the semi-infinite medium of
+/// E1 and E3.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HalfSpace;
+
+impl HalfSpace {
+    const PLANE: Plane = Plane {
+        normal: Vec3::Z,
+        offset: 0.0,
+    };
+}
+
+impl Surface for HalfSpace {
+    fn intersect(&self, origin: Vec3, direction: Vec3, t_max: f32) -> Option<SurfacePoint> {
+        convex_intersect(&[Self::PLANE], origin, direction, t_max)
+    }
+    fn ball_is_free(&self, point: Vec3, radius: f32) -> bool {
+        Self::PLANE.depth(point) >= radius
+    }
+    fn closest_point(&self, point: Vec3) -> SurfacePoint {
+        Self::PLANE.project(point)
+    }
+}
+
+/// The slab `−thickness ≤ z ≤ 0`: top face z = 0 (normal +z), bottom face z = −thickness
+/// (normal −z).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Slab {
+    planes: [Plane; 2],
+}
+
+impl Slab {
+    /// A slab of the given thickness; a thickness that is not finite and > 0 is replaced
+    /// by `f32::MAX` (a half-space in all but name).
+    #[must_use]
+    pub fn new(thickness: f32) -> Self {
+        let thickness = if thickness.is_finite() && thickness > 0.0 {
+            thickness
+        } else {
+            f32::MAX
+        };
+        Self {
+            planes: [
+                Plane {
+                    normal: Vec3::Z,
+                    offset: 0.0,
+                },
+                Plane {
+                    normal: Vec3::NEG_Z,
+                    offset: thickness,
+                },
+            ],
+        }
+    }
+
+    /// The slab's thickness.
+    #[must_use]
+    pub fn thickness(&self) -> f32 {
+        self.planes[1].offset
+    }
+}
+
+impl Surface for Slab {
+    fn intersect(&self, origin: Vec3, direction: Vec3, t_max: f32) -> Option<SurfacePoint> {
+        convex_intersect(&self.planes, origin, direction, t_max)
+    }
+    fn ball_is_free(&self, point: Vec3, radius: f32) -> bool {
+        convex_ball_is_free(&self.planes, point, radius)
+    }
+    fn closest_point(&self, point: Vec3) -> SurfacePoint {
+        convex_closest(&self.planes, point)
+    }
+}
+
+/// An opening angle outside (0, π): the wedge would not be convex or not exist.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WedgeError {
+    /// The angle given, in radians.
+    pub opening_angle: f32,
+}
+
+impl fmt::Display for WedgeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "invalid wedge opening angle = {} rad: expected 0 < angle < pi",
+            self.opening_angle
+        )
+    }
+}
+
+impl core::error::Error for WedgeError {}
+
+/// The wedge of E4: the medium between the top face z = 0 (normal +z) and a face through
+/// the y axis tilted down by the opening angle Φ, i.e. `z ≤ 0` and `x sin Φ + z cos Φ ≥ 0`.
+/// Its thickness along −z at x ≥ 0 is `x tan Φ` (for Φ < π/2), growing linearly from the
+/// edge at x = 0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Wedge {
+    planes: [Plane; 2],
+    opening_angle: f32,
+}
+
+impl Wedge {
+    /// A wedge of opening angle Φ (radians).
+    ///
+    /// # Errors
+    /// [`WedgeError`] unless 0 < Φ < π.
+    pub fn new(opening_angle: f32) -> Result<Self, WedgeError> {
+        if !(opening_angle > 0.0 && opening_angle < core::f32::consts::PI) {
+            return Err(WedgeError { opening_angle });
+        }
+        let (sin, cos) = libm::sincosf(opening_angle);
+        Ok(Self {
+            planes: [
+                Plane {
+                    normal: Vec3::Z,
+                    offset: 0.0,
+                },
+                Plane {
+                    normal: Vec3::new(-sin, 0.0, -cos),
+                    offset: 0.0,
+                },
+            ],
+            opening_angle,
+        })
+    }
+
+    /// The opening angle Φ in radians.
+    #[must_use]
+    pub fn opening_angle(&self) -> f32 {
+        self.opening_angle
+    }
+
+    /// The top face (z = 0) and the tilted face, in that order.
+    #[must_use]
+    pub fn faces(&self) -> [Plane; 2] {
+        self.planes
+    }
+}
+
+impl Surface for Wedge {
+    fn intersect(&self, origin: Vec3, direction: Vec3, t_max: f32) -> Option<SurfacePoint> {
+        convex_intersect(&self.planes, origin, direction, t_max)
+    }
+    fn ball_is_free(&self, point: Vec3, radius: f32) -> bool {
+        convex_ball_is_free(&self.planes, point, radius)
+    }
+    fn closest_point(&self, point: Vec3) -> SurfacePoint {
+        convex_closest(&self.planes, point)
+    }
+}

@@ -1,0 +1,164 @@
+//! The eye walk: a path from the camera, with next-event estimation at every scattering
+//! event and, for the hybrid, the uniform-diffuse hand-off L_ud on a switch (SPEC §6–7).
+
+use glam::Vec3;
+use rand_core::Rng;
+
+use super::{path, PathStart, Tally, WalkConfig, WalkSummary};
+use crate::dipole::Dipole;
+use crate::frame::Frame;
+use crate::geometry::Surface;
+use crate::hybrid::IsotropicSource;
+use crate::medium::Medium;
+use crate::phase::hg_eval;
+use crate::rng::unit_f32;
+
+/// Light arriving at a point inside the medium, sampled for next-event estimation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightSample {
+    /// Unit propagation direction of the light at the point (from where it entered the
+    /// medium toward the point).
+    pub direction: Vec3,
+    /// The incident radiance at the point along `direction` divided by the sampling pdf:
+    /// the light's emission, the boundary's F_t, the in-medium attenuation e^(−σt s_i')
+    /// and any geometric factor, as the connection defines them.
+    pub value: f32,
+}
+
+/// The renderer's connection from a point inside the medium to its lights (next-event
+/// estimation).
+pub trait Connection {
+    /// Samples the light arriving at `point`; `None` if none does (shadowed, or no light).
+    fn sample_light<R: Rng + ?Sized>(&mut self, point: Vec3, rng: &mut R) -> Option<LightSample>;
+}
+
+/// The uniform-diffuse radiance L_ud of an isotropic source, as seen from the eye path's
+/// entry point (SPEC §6): the renderer samples the incidence point x_i on its surface.
+pub trait Handoff {
+    /// L_ud for `source`, weight w_iso included.
+    fn uniform_diffuse<R: Rng + ?Sized>(&mut self, source: &IsotropicSource, rng: &mut R) -> f32;
+}
+
+/// The irradiance from the lights at a surface point, as the dipole needs it.
+pub trait Irradiance {
+    /// E(x_i)·F_t(η, ω_i) at `point` with outward `normal`: the flux per unit area that
+    /// crosses the surface into the medium there.
+    fn irradiance(&mut self, point: Vec3, normal: Vec3) -> f32;
+}
+
+/// The kernel's hand-off for a planar surface (the half-space): x_i sampled exactly from
+/// the source's corrected dipole on the plane through its centre (SPEC §7 on a plane).
+///
+/// With r sampled from the radial profile of R_da and φ uniform, the area pdf of x_i is
+/// R_da(r)/R_da,total, so `L_ud = w_iso · R_da(r) · E F_t / (π · pdf) = w_iso · R_da,total ·
+/// E(x_i) F_t / π` exactly. Draws three ξ: the dipole term, the radius, φ.
+#[derive(Clone, Copy, Debug)]
+pub struct PlanarHandoff<'a, E> {
+    /// The medium's dipole (for the corrected pair of each source).
+    pub dipole: &'a Dipole,
+    /// The lights, as irradiance at a surface point.
+    pub irradiance: E,
+}
+
+impl<E: Irradiance> Handoff for PlanarHandoff<'_, E> {
+    fn uniform_diffuse<R: Rng + ?Sized>(&mut self, source: &IsotropicSource, rng: &mut R) -> f32 {
+        let pair = source.dipole(self.dipole);
+        let (xi_term, xi_radius, xi_phi) = (unit_f32(rng), unit_f32(rng), unit_f32(rng));
+        let radius = pair.sample_radius(xi_term, xi_radius).radius;
+        let (sin_phi, cos_phi) = libm::sincosf(core::f32::consts::TAU * xi_phi);
+        let frame = Frame::from_normal(source.normal);
+        let x_i =
+            source.centre + frame.to_world(Vec3::new(radius * cos_phi, radius * sin_phi, 0.0));
+        let flux = self.irradiance.irradiance(x_i, source.normal);
+        (f64::from(source.weight) * pair.total() * f64::from(flux) / core::f64::consts::PI) as f32
+    }
+}
+
+/// A hand-off that contributes nothing (pure Monte Carlo eye walks never switch).
+impl Handoff for () {
+    fn uniform_diffuse<R: Rng + ?Sized>(&mut self, _: &IsotropicSource, _: &mut R) -> f32 {
+        0.0
+    }
+}
+
+/// What an eye walk found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EyeSummary {
+    /// The walk's events, outcome and ledger.
+    pub walk: WalkSummary,
+    /// Radiance from next-event estimation at the path's events: all of it for pure
+    /// Monte Carlo, the directional-diffuse part S_dd for the hybrid. Per unit start
+    /// weight times the start weight (the weight already carries F_t(η, ω_o)).
+    pub directional: f64,
+    /// The uniform-diffuse part L_ud from the hand-off (0 unless the hybrid switched).
+    pub diffuse: f64,
+}
+
+impl EyeSummary {
+    /// `directional + diffuse`.
+    #[must_use]
+    pub fn radiance(&self) -> f64 {
+        self.directional + self.diffuse
+    }
+}
+
+/// Traces one eye path that entered the medium as `start` says (the refracted camera
+/// ray, its weight carrying F_t(η, ω_o)).
+///
+/// At every scattering event that does not switch, next-event estimation adds
+/// `w · α · p(ω_in · ω_l) · L` for a light sample from `connection` (w the weight that
+/// arrived; drawn after the flight, before absorption). On a hybrid switch it adds the
+/// hand-off's L_ud. The walk itself is [`super::photon_walk`]'s, so the same bounds,
+/// outcomes and ledger apply.
+#[allow(clippy::too_many_arguments)] // medium, surface, config, start, three callbacks, rng
+pub fn eye_walk<S, C, H, T, R>(
+    medium: &Medium,
+    surface: &S,
+    config: &WalkConfig,
+    start: &PathStart,
+    connection: &mut C,
+    handoff: &mut H,
+    tally: &mut T,
+    rng: &mut R,
+) -> EyeSummary
+where
+    S: Surface + ?Sized,
+    C: Connection + ?Sized,
+    H: Handoff + ?Sized,
+    T: Tally + ?Sized,
+    R: Rng + ?Sized,
+{
+    let albedo = medium.albedo();
+    let g = medium.g();
+    let mut directional = 0.0_f64;
+    let mut diffuse = 0.0_f64;
+    let walk = path::trace(
+        medium,
+        surface,
+        config,
+        start,
+        tally,
+        rng,
+        |rng, point, incoming, weight| {
+            if let Some(light) = connection.sample_light(point, rng) {
+                // Light propagating along `light.direction` scatters into the reversed eye
+                // direction −incoming: cos θ = light.direction · (−incoming) in the
+                // propagation convention of SPEC §2.
+                let cos_theta = -light.direction.dot(incoming);
+                let phase = hg_eval(g, cos_theta);
+                directional += f64::from(weight)
+                    * f64::from(albedo)
+                    * f64::from(phase)
+                    * f64::from(light.value);
+            }
+        },
+        |rng, source| {
+            diffuse += f64::from(handoff.uniform_diffuse(source, rng));
+        },
+    );
+    EyeSummary {
+        walk,
+        directional,
+        diffuse,
+    }
+}

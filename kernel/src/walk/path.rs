@@ -1,0 +1,173 @@
+//! The one loop both walks share: free flight, boundary, event, core test and switch,
+//! absorption and roulette, phase-function sample.
+
+use glam::Vec3;
+use rand_core::Rng;
+
+use super::{Absorption, Ledger, Method, Outcome, PathStart, Tally, WalkConfig, WalkSummary};
+use crate::flight::sample_free_flight;
+use crate::fresnel::{fresnel_dielectric, reflect, refract};
+use crate::geometry::Surface;
+use crate::hybrid::{isotropic_source_position, isotropic_weight, IsotropicSource, SwitchRule};
+use crate::medium::Medium;
+use crate::phase::sample_hg;
+use crate::rng::unit_f32;
+
+/// Traces one path. `on_scatter(rng, point, incoming, weight)` runs at every scattering
+/// event that does not switch, before absorption, with the weight that arrived there
+/// (the eye walk's next-event estimation); `on_switch(rng, source)` runs once at a switch
+/// (the eye walk's hand-off).
+#[allow(clippy::too_many_arguments)] // the walk's inputs, its two outputs and two hooks
+pub(crate) fn trace<S, T, R, Scatter, Switch>(
+    medium: &Medium,
+    surface: &S,
+    config: &WalkConfig,
+    start: &PathStart,
+    tally: &mut T,
+    rng: &mut R,
+    mut on_scatter: Scatter,
+    mut on_switch: Switch,
+) -> WalkSummary
+where
+    S: Surface + ?Sized,
+    T: Tally + ?Sized,
+    R: Rng + ?Sized,
+    Scatter: FnMut(&mut R, Vec3, Vec3, f32),
+    Switch: FnMut(&mut R, &IsotropicSource),
+{
+    let sigma_t = medium.sigma_t();
+    let albedo = medium.albedo();
+    let g = medium.g();
+    let inv_eta = 1.0 / medium.eta();
+    let matched = medium.eta() == 1.0;
+    let core_depth = medium.core_depth();
+    let survival = if config.roulette_survival > 0.0 && config.roulette_survival <= 1.0 {
+        config.roulette_survival
+    } else {
+        0.1
+    };
+    let inv_survival = 1.0 / survival;
+
+    let mut position = start.entry.point;
+    let mut direction = start.direction;
+    let mut weight = if start.weight.is_finite() && start.weight > 0.0 {
+        start.weight
+    } else {
+        0.0
+    };
+    let roulette_weight = weight * config.roulette_threshold;
+    let mut ledger = Ledger {
+        incident: f64::from(weight),
+        ..Ledger::default()
+    };
+    let mut rule = SwitchRule::new();
+    let mut previous_event = position;
+    let mut events = 0_u32;
+    let mut reflections = 0_u32;
+
+    let outcome = loop {
+        if events >= config.max_events || reflections >= config.max_events {
+            tally.truncate(position, weight);
+            ledger.truncated += f64::from(weight);
+            break Outcome::Truncated;
+        }
+        let distance = sample_free_flight(sigma_t, unit_f32(rng));
+
+        if let Some(hit) = surface.intersect(position, direction, distance) {
+            // Probabilistic Fresnel (SPEC §4): reflect with F_r(1/η, cos_i), else leave.
+            let cos_i = direction.dot(hit.normal);
+            let (reflects, outside) = if matched {
+                (false, direction)
+            } else {
+                let reflectance = fresnel_dielectric(inv_eta, cos_i).reflectance;
+                let reflects =
+                    reflectance >= 1.0 || (reflectance > 0.0 && unit_f32(rng) < reflectance);
+                let outside = if reflects {
+                    direction
+                } else {
+                    refract(direction, hit.normal, inv_eta).unwrap_or(direction)
+                };
+                (reflects, outside)
+            };
+            if reflects {
+                position = hit.point;
+                direction = reflect(direction, hit.normal);
+                rule.boundary();
+                reflections += 1;
+                continue;
+            }
+            tally.exit(hit.point, outside, weight);
+            ledger.exited += f64::from(weight);
+            break Outcome::Exited;
+        }
+
+        position += direction * distance;
+        events += 1;
+
+        if let Method::Hybrid(placement) = config.method {
+            let in_core = surface.ball_is_free(position, core_depth);
+            if rule.event(in_core) {
+                // p_{m+1} and p_m both in the core: the path becomes an isotropic source.
+                let p_iso =
+                    isotropic_source_position(previous_event, direction, medium.transport_mfp());
+                let w_iso = isotropic_weight(weight, medium.reduced_albedo());
+                let source = IsotropicSource::place(
+                    placement,
+                    surface,
+                    medium,
+                    p_iso,
+                    start.entry,
+                    w_iso,
+                    events - 1,
+                );
+                tally.switch(&source);
+                on_switch(rng, &source);
+                ledger.dipole += f64::from(w_iso);
+                ledger.absorbed += f64::from(weight) - f64::from(w_iso);
+                break Outcome::Switched;
+            }
+        }
+
+        on_scatter(rng, position, direction, weight);
+
+        match config.absorption {
+            Absorption::Implicit => {
+                let absorbed = weight * (1.0 - albedo);
+                let kept = weight - absorbed;
+                tally.absorb(position, absorbed);
+                ledger.absorbed += f64::from(weight) - f64::from(kept);
+                weight = kept;
+                if weight < roulette_weight {
+                    let before = weight;
+                    if unit_f32(rng) < survival {
+                        weight = before * inv_survival;
+                        ledger.roulette -= f64::from(weight) - f64::from(before);
+                        tally.roulette(position, before, weight);
+                    } else {
+                        ledger.roulette += f64::from(before);
+                        tally.roulette(position, before, 0.0);
+                        break Outcome::Rouletted;
+                    }
+                }
+            }
+            Absorption::Analog => {
+                if unit_f32(rng) >= albedo {
+                    tally.absorb(position, weight);
+                    ledger.absorbed += f64::from(weight);
+                    break Outcome::Absorbed;
+                }
+            }
+        }
+
+        previous_event = position;
+        let (xi_cos, xi_phi) = (unit_f32(rng), unit_f32(rng));
+        direction = sample_hg(g, direction, xi_cos, xi_phi).direction;
+    };
+
+    WalkSummary {
+        events,
+        reflections,
+        outcome,
+        ledger,
+    }
+}
