@@ -45,8 +45,8 @@ fn unit_cosine(cos: f32) -> f32 {
 ///
 /// Edges: `cos_i` is clamped to [0, 1] (NaN → 0); `eta = 1` is an index-matched boundary
 /// and returns exactly F_r = 0, cos_t = cos_i (also at grazing incidence); `cos_i = 0`
-/// with η > 1 gives F_r = 1 (grazing). An `eta` that is not finite and > 0 is treated as
-/// 1. Never NaN: both denominators vanish only when cos_i = cos_t = 0, which is the total
+/// with η > 1 gives F_r = 1 (grazing). An invalid `eta` (not finite, or ≤ 0) is treated
+/// as η = 1. Never NaN: both denominators vanish only when cos_i = cos_t = 0, which is the total
 /// reflection branch.
 #[must_use]
 pub fn fresnel_dielectric(eta: f32, cos_i: f32) -> FresnelTerms {
@@ -174,7 +174,11 @@ pub fn diffuse_reflectance_exact(eta: f32) -> f32 {
     let eta = f64::from(eta);
     let inv_eta = 1.0 / eta;
     // Totally reflected cone (η > 1): 2 ∫₀^μc μ dμ = μc² = 1 − 1/η².
-    let tir = if eta > 1.0 { 1.0 - inv_eta * inv_eta } else { 0.0 };
+    let tir = if eta > 1.0 {
+        1.0 - inv_eta * inv_eta
+    } else {
+        0.0
+    };
     let simpson = |f: &dyn Fn(f64) -> f64, lo: f64, hi: f64| {
         let h = (hi - lo) / f64::from(EXACT_F_DR_PANELS);
         let mut sum = f(lo) + f(hi);

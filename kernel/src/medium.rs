@@ -74,7 +74,8 @@ pub enum MediumError {
     },
     /// σa + σs = 0 (both coefficients zero): the medium does not interact with light.
     ZeroExtinction,
-    /// A derived quantity overflowed f32 (σa + σs or σtr is infinite).
+    /// A derived quantity overflowed f32 (σa + σs or σtr is infinite, or ℓ' = 1/σt' is,
+    /// when σt' is below about 3e-39).
     Overflow,
 }
 
@@ -92,7 +93,8 @@ impl fmt::Display for MediumError {
                 f.write_str("invalid medium: sigma_a + sigma_s = 0, expected sigma_t > 0")
             }
             Self::Overflow => f.write_str(
-                "invalid medium: sigma_a + sigma_s overflows f32, expected coefficients below 1e38",
+                "invalid medium: a derived quantity overflows f32, expected sigma_a + sigma_s \
+                 below 1e38 and sigma_a + sigma_s (1 - g) above 3e-39",
             ),
         }
     }
@@ -153,21 +155,17 @@ impl Medium {
         if sigma_a == 0.0 && sigma_s == 0.0 {
             return Err(MediumError::ZeroExtinction);
         }
-        Self::derive(
-            sigma_a,
-            sigma_s,
-            g,
-            eta,
-            DiffuseFresnel::Fit,
-            1.0,
-        )
+        Self::derive(sigma_a, sigma_s, g, eta, DiffuseFresnel::Fit, 1.0)
     }
 
     /// The same medium with another diffuse Fresnel reflectance (SPEC §4).
     ///
     /// # Errors
     /// Never in practice (the medium was valid); kept a `Result` for uniformity.
-    pub fn with_diffuse_fresnel(self, diffuse_fresnel: DiffuseFresnel) -> Result<Self, MediumError> {
+    pub fn with_diffuse_fresnel(
+        self,
+        diffuse_fresnel: DiffuseFresnel,
+    ) -> Result<Self, MediumError> {
         Self::derive(
             self.sigma_a,
             self.sigma_s,
@@ -208,7 +206,9 @@ impl Medium {
         let s_reduced = s * (1.0 - g64);
         let t_reduced = a + s_reduced; // > 0: a + s > 0 and 1 - g > 0
         let sigma_tr = libm::sqrt(3.0 * a * t_reduced);
-        if !((t as f32).is_finite() && (sigma_tr as f32).is_finite() && (1.0 / t_reduced) as f32 > 0.0)
+        if !((t as f32).is_finite()
+            && (sigma_tr as f32).is_finite()
+            && ((1.0 / t_reduced) as f32).is_finite())
         {
             return Err(MediumError::Overflow);
         }

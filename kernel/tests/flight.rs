@@ -1,5 +1,7 @@
 //! SPEC §3: free flight.
 
+#![allow(clippy::disallowed_methods)] // tests run on std; the libm rule binds the kernel
+
 use sss_kernel::flight::{free_flight_pdf, invert_free_flight, sample_free_flight, transmittance};
 use sss_kernel::rng::{stream, unit_f32};
 
@@ -8,7 +10,10 @@ fn free_flight_is_finite_at_both_ends_of_xi() {
     assert_eq!(sample_free_flight(2.0, 0.0).to_bits(), 0.0_f32.to_bits());
     let largest = f32::from_bits(0x3f7f_ffff);
     let t = sample_free_flight(2.0, largest);
-    assert!((t - 24.0 * std::f32::consts::LN_2 / 2.0).abs() < 1e-5, "{t}");
+    assert!(
+        (t - 24.0 * std::f32::consts::LN_2 / 2.0).abs() < 1e-5,
+        "{t}"
+    );
     for xi in [f32::NAN, -1.0, 1.0, 7.0] {
         assert!(sample_free_flight(1.0, xi).is_finite());
     }
@@ -41,7 +46,10 @@ fn transmittance_pdf_and_inverse_agree() {
     for xi in [0.0_f32, 1e-7, 0.1, 0.5, 0.9, 0.999_99] {
         let t = sample_free_flight(sigma_t, xi);
         let back = invert_free_flight(sigma_t, t);
-        assert!((back - xi).abs() <= 2e-6 * xi.max(1e-3), "{xi} -> {t} -> {back}");
+        assert!(
+            (back - xi).abs() <= 2e-6 * xi.max(1e-3),
+            "{xi} -> {t} -> {back}"
+        );
         let pdf = free_flight_pdf(sigma_t, t);
         assert!((pdf - sigma_t * transmittance(sigma_t, t)).abs() <= 1e-6);
     }

@@ -1,5 +1,7 @@
 //! SPEC §4: Fresnel reflectance, refraction, F_dr and A.
 
+#![allow(clippy::disallowed_methods)] // tests run on std; the libm rule binds the kernel
+
 use sss_kernel::fresnel::{
     boundary_mismatch, diffuse_reflectance_exact, diffuse_reflectance_fit, fresnel_dielectric,
     fresnel_reflectance, fresnel_transmittance, reflect, refract,
@@ -27,7 +29,12 @@ fn total_internal_reflection_beyond_the_critical_angle() {
         let terms = fresnel_dielectric(eta_leaving, cos_i);
         assert_eq!(terms.reflectance, 1.0, "cos_i {cos_i}");
         assert_eq!(terms.cos_t, 0.0);
-        assert!(refract(Vec3::new((1.0 - cos_i * cos_i).sqrt(), 0.0, cos_i), Vec3::Z, eta_leaving).is_none());
+        assert!(refract(
+            Vec3::new((1.0 - cos_i * cos_i).sqrt(), 0.0, cos_i),
+            Vec3::Z,
+            eta_leaving
+        )
+        .is_none());
     }
     // Just inside the critical cone the ray transmits.
     assert!(fresnel_reflectance(eta_leaving, cos_c * 1.01) < 1.0);
@@ -69,7 +76,18 @@ fn reflectance_is_reciprocal() {
 
 #[test]
 fn reflectance_stays_in_unit_interval_and_is_finite_for_garbage() {
-    for eta in [1e-30_f32, 0.01, 0.5, 1.0, 1.3, 100.0, 1e30, f32::NAN, -1.0, f32::INFINITY] {
+    for eta in [
+        1e-30_f32,
+        0.01,
+        0.5,
+        1.0,
+        1.3,
+        100.0,
+        1e30,
+        f32::NAN,
+        -1.0,
+        f32::INFINITY,
+    ] {
         for cos_i in [f32::NAN, -1.0, 0.0, 1e-30, 0.5, 1.0, 2.0, f32::INFINITY] {
             let terms = fresnel_dielectric(eta, cos_i);
             assert!(

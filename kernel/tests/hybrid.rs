@@ -1,5 +1,7 @@
 //! SPEC §6: the switch rule, p_iso, w_iso, the two source placements and R_da.
 
+#![allow(clippy::disallowed_methods)] // tests run on std; the libm rule binds the kernel
+
 use sss_kernel::dipole::Dipole;
 use sss_kernel::geometry::{HalfSpace, SurfacePoint};
 use sss_kernel::hybrid::{

@@ -1,5 +1,7 @@
 //! SPEC §1: validation and derived quantities of a medium.
 
+#![allow(clippy::disallowed_methods)] // tests run on std; the libm rule binds the kernel
+
 use sss_kernel::{DiffuseFresnel, Medium, MediumError, MediumParameter};
 
 #[test]

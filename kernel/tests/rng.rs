@@ -1,5 +1,7 @@
 //! SPEC §8: streams and unit floats.
 
+#![allow(clippy::disallowed_methods)] // tests run on std; the libm rule binds the kernel
+
 use sss_kernel::rng::{stream, unit_f32, unit_f64};
 use sss_kernel::Rng;
 

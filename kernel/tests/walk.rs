@@ -1,6 +1,8 @@
 //! SPEC §6 walks: energy ledger, bounds, determinism, and pure Monte Carlo against
 //! Chandrasekhar's exact total reflectance of a semi-infinite medium.
 
+#![allow(clippy::disallowed_methods)] // tests run on std; the libm rule binds the kernel
+
 use sss_kernel::geometry::{HalfSpace, Slab, Surface, SurfacePoint, Wedge};
 use sss_kernel::hybrid::{IsotropicSource, SourcePlacement};
 use sss_kernel::rng::stream;
