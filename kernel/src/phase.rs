@@ -1,0 +1,393 @@
+//! The Henyey-Greenstein phase function: evaluation, exact sampling and its inverse
+//! (SPEC §2).
+//!
+//! Henyey & Greenstein, "Diffuse radiation in the galaxy" (ApJ 93, 1941):
+//!
+//! ```text
+//! p(cos θ) = (1/4π) (1 − g²) / (1 + g² − 2g cos θ)^(3/2),     ∫ p dω = 1,
+//! ```
+//!
+//! with cos θ = ω·ω' for propagation directions ω (incoming) and ω' (outgoing), so g > 0
+//! scatters forward and g is the mean cosine.
+//!
+//! # The product-form sampler
+//! The textbook inverse CDF divides by g and cancels at small |g|; its polynomial
+//! rearrangement cancels at |g| → 1 instead. SPEC §2 (and this module) write the two
+//! distances to the ends of [−1, 1] as products of positive factors,
+//!
+//! ```text
+//! a = 1 − cos θ = 2 (1 − ξ) (1 − g)² (1 + gξ)     / (1 − g + 2gξ)²
+//! b = 1 + cos θ = 2 ξ       (1 + g)² (1 − g + gξ) / (1 − g + 2gξ)²
+//! ```
+//!
+//! and form every factor as a sum of non-negative terms (for g < 0 through 1 − ξ, which
+//! mirrors the g > 0 case: cos θ(−g, ξ) = −cos θ(g, 1 − ξ)). Each of a, b then carries a
+//! relative error of a few f32 ulps for every g and ξ, cos θ = 1 − a (a ≤ 1) or b − 1
+//! (a > 1) is accurate to a few ulps absolutely, and sin²θ = a·b keeps its relative
+//! accuracy where 1 − cos²θ would lose every digit (the forward peak of g → 1). At g = 0 the
+//! sampler is exactly cos θ = 2ξ − 1. `kernel/tests/phase.rs` checks all of this against
+//! 50-digit mpmath references (`spec-tests/reference/hg_reference.py`).
+//!
+//! # Evaluating near the peaks
+//! The denominator 1 + g² − 2g cos θ is evaluated as (1 − g)² + 2g·(1 − cos θ) for g ≥ 0
+//! and as (1 + g)² + 2|g|·(1 + cos θ) for g < 0: both are sums of non-negative terms, so
+//! the pdf keeps its relative accuracy at the peak (forward for g > 0, backward for g < 0),
+//! provided the distance to that peak is known accurately. The `_from_ends` functions take
+//! both distances, as the sampler returns them.
+//!
+//! # Domain and totality
+//! Every function is total: g is clamped to [−[`G_LIMIT`], [`G_LIMIT`]] (NaN → 0), ξ to
+//! [0, [`XI_MAX`]] (NaN and negatives → 0, ≥ 1 → [`XI_MAX`]), cosines to [−1, 1] (NaN → 1,
+//! the forward direction) and the distances a, b to [0, 2] (NaN → 0), so no input,
+//! however garbled, produces NaN or infinity. [`crate::Medium`] already rejects |g| ≥ 1;
+//! the clamps are for fuzzers and for callers that bypass it.
+
+use glam::Vec3;
+
+use crate::frame::{unit_or_z, Frame};
+
+/// The largest |g| the functions accept, 1 − 2⁻²⁴ (the largest f32 below 1,
+/// bits `0x3f7fffff`). Larger |g| (including ±1 and ±∞) is clamped to ±`G_LIMIT`, where
+/// the distribution is still a proper, finite, normalised density: its peak value is
+/// about 4.5e13 and its half-width in 1 − cos θ about 1.8e-15.
+pub const G_LIMIT: f32 = 1.0 - 1.0 / 16_777_216.0;
+
+/// The largest ξ the samplers use, 1 − 2⁻²⁴ (bits `0x3f7fffff`), which is also the largest
+/// output of [`crate::rng::unit_f32`]. ξ ≥ 1 is clamped to it.
+pub const XI_MAX: f32 = 1.0 - 1.0 / 16_777_216.0;
+
+/// 1/(4π), correctly rounded (1/π is; ×¼ is exact).
+const INV_FOUR_PI: f32 = core::f32::consts::FRAC_1_PI * 0.25;
+
+/// g clamped to [−G_LIMIT, G_LIMIT], NaN → 0 (isotropic).
+fn clamp_g(g: f32) -> f32 {
+    if g.is_nan() {
+        0.0
+    } else {
+        g.clamp(-G_LIMIT, G_LIMIT)
+    }
+}
+
+/// ξ clamped to [0, XI_MAX]; NaN, negatives and −0.0 → +0.0.
+fn clamp_xi(xi: f32) -> f32 {
+    if xi.is_nan() || xi <= 0.0 {
+        0.0
+    } else if xi > XI_MAX {
+        XI_MAX
+    } else {
+        xi
+    }
+}
+
+/// cos θ clamped to [−1, 1]; NaN → 1 (the forward direction).
+fn clamp_cos(cos_theta: f32) -> f32 {
+    if cos_theta.is_nan() {
+        1.0
+    } else {
+        cos_theta.clamp(-1.0, 1.0)
+    }
+}
+
+/// A distance to an end of [−1, 1] (1 − cos θ or 1 + cos θ) clamped to [0, 2];
+/// NaN and −0.0 → +0.0.
+fn clamp_end(e: f32) -> f32 {
+    if e.is_nan() || e <= 0.0 {
+        0.0
+    } else {
+        e.min(2.0)
+    }
+}
+
+/// The product form of SPEC §2 for 0 ≤ h ≤ G_LIMIT: returns (a, b) = (1 − cos θ, 1 + cos θ)
+/// at the quantile ξ = x, with y = 1 − x supplied by the caller (so that the mirrored call
+/// for g < 0 passes ξ itself, unrounded, as y).
+///
+/// With d = (1 − h) + 2hx, s = (1 − h)/d ∈ (0, 1] and t = (1 + h)/d ∈ [1, 2²⁵]:
+/// a = (2y·s)·(s·(1 + hx)) and b = (2x·t)·(t·((1 − h) + hx)). Every factor is a sum of
+/// non-negative terms, and the grouping keeps each partial product within [2x, 2] or
+/// [2y·s, 2], so nothing overflows and nothing underflows that the result does not.
+fn ends_forward(h: f32, x: f32, y: f32) -> (f32, f32) {
+    let one_minus_h = 1.0 - h;
+    let one_plus_h = 1.0 + h;
+    let hx = h * x;
+    // d = 1 − g + 2gξ
+    let d = one_minus_h + 2.0 * hx;
+    let s = one_minus_h / d;
+    let t = one_plus_h / d;
+    // a = 2(1 − ξ)(1 − g)²(1 + gξ)/d²
+    let a = (2.0 * y * s) * (s * (1.0 + hx));
+    // b = 2ξ(1 + g)²(1 − g + gξ)/d²
+    let b = (2.0 * x * t) * (t * (one_minus_h + hx));
+    (a, b)
+}
+
+/// 1 + g² − 2g cos θ as a sum of non-negative terms, for |g| ≤ G_LIMIT and a, b ∈ [0, 2]:
+/// (1 − g)² + 2g·a for g ≥ 0, (1 + g)² + 2|g|·b for g < 0. ≥ (1 − |g|)² ≥ 2⁻⁴⁸.
+fn hg_denominator(g: f32, a: f32, b: f32) -> f32 {
+    if g >= 0.0 {
+        let one_minus_g = 1.0 - g;
+        one_minus_g * one_minus_g + 2.0 * g * a
+    } else {
+        let one_plus_g = 1.0 + g;
+        one_plus_g * one_plus_g + 2.0 * (-g) * b
+    }
+}
+
+/// The Henyey-Greenstein phase function
+/// `p(cos θ) = (1/4π)(1 − g²)/(1 + g² − 2g cos θ)^{3/2}`, a density over the sphere of
+/// outgoing directions (per steradian).
+///
+/// Computed as [`hg_eval_from_ends`]`(g, 1 − cos θ, 1 + cos θ)`: a few ulps relative for
+/// g ∈ (−1, 1), cos θ ∈ [−1, 1], except where an f32 cos θ cannot resolve the peak
+/// (g → ±1, where the peak is narrower than the f32 spacing of cos θ near ±1; there use
+/// [`hg_eval_one_minus_cos`] or [`hg_eval_from_ends`]).
+///
+/// # Edge cases
+/// - g = 0: 1/(4π) for every cos θ.
+/// - g → ±1: peaks at cos θ = ±1 with value (1/4π)(1 + |g|)/(1 − |g|)², finite for every
+///   f32 since |g| is clamped to [`G_LIMIT`] (NaN g → 0).
+/// - cos θ outside [−1, 1] is clamped; NaN is taken as 1 (forward).
+///
+/// See also [`hg_eval_one_minus_cos`], [`hg_pdf`] and [`sample_hg`].
+#[must_use]
+pub fn hg_eval(g: f32, cos_theta: f32) -> f32 {
+    let c = clamp_cos(cos_theta);
+    hg_eval_from_ends(g, 1.0 - c, 1.0 + c)
+}
+
+/// [`hg_eval`] from `one_minus_cos` = 1 − cos θ, accurate at the forward peak.
+///
+/// For g ≥ 0 the denominator is `(1 − g)² + 2g·(1 − cos θ)`, a sum of non-negative terms,
+/// so the value is accurate to a few ulps relative wherever `one_minus_cos` is, even at the
+/// forward peak of g → 1 where cos θ itself rounds to 1. For g < 0 it is
+/// `(1 + g)² + 2|g|·(1 + cos θ)` with 1 + cos θ = 2 − `one_minus_cos`, which is exact in
+/// f32 but inherits the absolute error of `one_minus_cos`: at the backward peak of g → −1
+/// pass both distances to [`hg_eval_from_ends`] instead.
+///
+/// # Edge cases
+/// - `one_minus_cos` outside [0, 2] is clamped; NaN is taken as 0 (forward).
+/// - g as in [`hg_eval`]: clamped to ±[`G_LIMIT`], NaN → 0.
+///
+/// See also [`hg_eval`], [`hg_eval_from_ends`].
+#[must_use]
+pub fn hg_eval_one_minus_cos(g: f32, one_minus_cos: f32) -> f32 {
+    let a = clamp_end(one_minus_cos);
+    hg_eval_from_ends(g, a, 2.0 - a)
+}
+
+/// [`hg_eval`] from both distances to the ends, `one_minus_cos` = 1 − cos θ and
+/// `one_plus_cos` = 1 + cos θ, accurate at both peaks.
+///
+/// `p = (1/4π)·(1 − g)(1 + g)/(D·√D)` with `D = (1 − g)² + 2g·(1 − cos θ)` for g ≥ 0 and
+/// `D = (1 + g)² + 2|g|·(1 + cos θ)` for g < 0: only the distance to the peak enters, so
+/// the result is accurate to a few ulps relative wherever that distance is. The caller
+/// keeps the two consistent (a + b = 2); the one not used is ignored.
+/// [`sample_hg`] evaluates its pdf with this from the sampler's [`HgCosSample`].
+///
+/// # Edge cases
+/// - Distances outside [0, 2] are clamped; NaN is taken as 0.
+/// - g clamped to ±[`G_LIMIT`] (NaN → 0). D ≥ (1 − |g|)² ≥ 2⁻⁴⁸, so the value is finite
+///   and positive: at most about 4.5e13 (at g = ±G_LIMIT on its peak), at least about
+///   1.2e-9 (at g = ±G_LIMIT, opposite the peak).
+///
+/// See also [`hg_eval`], [`hg_eval_one_minus_cos`], [`invert_hg_from_ends`].
+#[must_use]
+pub fn hg_eval_from_ends(g: f32, one_minus_cos: f32, one_plus_cos: f32) -> f32 {
+    let g = clamp_g(g);
+    let den = hg_denominator(g, clamp_end(one_minus_cos), clamp_end(one_plus_cos));
+    INV_FOUR_PI * ((1.0 - g) * (1.0 + g)) / (den * libm::sqrtf(den))
+}
+
+/// A sampled scattering cosine with its distances to the ends of [−1, 1].
+///
+/// `one_minus_cos` and `one_plus_cos` are computed independently, each to a few ulps
+/// relative; they add to 2 only up to rounding. `cos_theta` is derived from the smaller
+/// one, so it is accurate absolutely; `sin2_theta` is their product.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HgCosSample {
+    /// cos θ ∈ [−1, 1].
+    pub cos_theta: f32,
+    /// a = 1 − cos θ ∈ [0, 2], to a few ulps relative (also where cos θ rounds to 1).
+    pub one_minus_cos: f32,
+    /// b = 1 + cos θ ∈ [0, 2], to a few ulps relative (also where cos θ rounds to −1).
+    pub one_plus_cos: f32,
+    /// sin²θ = a·b ∈ [0, 1] (up to rounding), to a few ulps relative.
+    pub sin2_theta: f32,
+}
+
+/// The Henyey-Greenstein quantile at ξ, by the product form of SPEC §2.
+///
+/// `a = 1 − cos θ = 2(1 − ξ)(1 − g)²(1 + gξ)/(1 − g + 2gξ)²`,
+/// `b = 1 + cos θ = 2ξ(1 + g)²(1 − g + gξ)/(1 − g + 2gξ)²`, every factor formed as a sum of
+/// non-negative terms (through 1 − ξ for g < 0); `cos θ = 1 − a` if a ≤ 1, else `b − 1`;
+/// `sin²θ = a·b`. All in f32. This is the exact inverse of the HG CDF, so
+/// P(cos θ ≤ μ) = [`invert_hg_cos`]`(g, μ)`. Error budget (SPEC §2): |Δcos θ| ≤ 1e-6 and
+/// 1e-6 relative for sin²θ. Measured for −0.99999994 ≤ g ≤ 0.99999994 (against 50-digit
+/// references, and an f64 product form on 4·10⁵ random inputs; `kernel/tests/phase.rs`):
+/// |Δcos θ| ≤ 3.2e-7, relative error of a and b ≤ 4.3e-7, of sin²θ ≤ 6.7e-7.
+///
+/// # Edge cases
+/// - g = 0: exactly cos θ = 2ξ − 1, bit for bit (a = 2(1 − ξ), b = 2ξ).
+/// - ξ = 0: exactly cos θ = −1, a = 2, b = 0, sin²θ = 0 (for every g).
+/// - ξ → 1: cos θ → 1; at ξ = [`XI_MAX`] a is positive (≈ 2⁻²³(1 − g)²/(1 + g) where
+///   1 + g ≫ 2⁻²³).
+/// - g → 1: the mass concentrates at cos θ = 1; cos θ rounds to 1.0 for most ξ while
+///   `one_minus_cos` and `sin2_theta` stay positive and accurate. g → −1 mirrors this at −1.
+/// - ξ outside [0, 1) is clamped to [0, [`XI_MAX`]] (NaN → 0); g to ±[`G_LIMIT`]
+///   (NaN → 0). The result is always finite.
+///
+/// See also [`invert_hg_cos`] (its inverse), [`hg_eval_from_ends`] (its pdf) and
+/// [`sample_hg`] (a direction).
+#[must_use]
+pub fn sample_hg_cos(g: f32, xi: f32) -> HgCosSample {
+    let g = clamp_g(g);
+    let xi = clamp_xi(xi);
+    // Exact for ξ on the 2⁻²⁴ grid of rng::unit_f32; off it, rounded (relative error ≤ ulp).
+    let one_minus_xi = 1.0 - xi;
+    let (a, b) = if g >= 0.0 {
+        ends_forward(g, xi, one_minus_xi)
+    } else {
+        // g < 0 is g > 0 mirrored: ξ → 1 − ξ, cos θ → −cos θ, so a and b swap.
+        let (a_mirror, b_mirror) = ends_forward(-g, one_minus_xi, xi);
+        (b_mirror, a_mirror)
+    };
+    // Mathematically a, b ≤ 2; clamp the rounding excess so that both stay in [0, 2].
+    let a = a.min(2.0);
+    let b = b.min(2.0);
+    let cos_theta = if a <= 1.0 { 1.0 - a } else { b - 1.0 };
+    HgCosSample {
+        cos_theta,
+        one_minus_cos: a,
+        one_plus_cos: b,
+        sin2_theta: a * b,
+    }
+}
+
+/// The Henyey-Greenstein CDF, P(cos θ' ≤ cos θ): the ξ for which [`sample_hg_cos`] returns
+/// `cos_theta`.
+///
+/// Computed as [`invert_hg_from_ends`]`(g, 1 − cos θ, 1 + cos θ)`; a few ulps relative.
+/// Near a peak of g → ±1 the CDF is steeper than an f32 cos θ can resolve; invert the
+/// sampler's distances with [`invert_hg_from_ends`] there.
+///
+/// # Edge cases
+/// - Returns 0 at cos θ = −1 and 1 at cos θ = 1, for every g; g = 0 gives (1 + cos θ)/2.
+/// - cos θ outside [−1, 1] is clamped (NaN is taken as 1, returning 1); g is clamped to
+///   ±[`G_LIMIT`] (NaN → 0). The result is always in [0, 1].
+///
+/// See also [`sample_hg_cos`], [`invert_hg_from_ends`].
+#[must_use]
+pub fn invert_hg_cos(g: f32, cos_theta: f32) -> f32 {
+    let c = clamp_cos(cos_theta);
+    invert_hg_from_ends(g, 1.0 - c, 1.0 + c)
+}
+
+/// The Henyey-Greenstein CDF from the distances `one_minus_cos` = 1 − cos θ and
+/// `one_plus_cos` = 1 + cos θ: the inverse of [`sample_hg_cos`] on its
+/// [`HgCosSample`].
+///
+/// The textbook CDF `ξ = (1 − g²)/(2g)·(D^{−1/2} − (1 + g)^{−1})` divides by g; with
+/// `(1 + g)² − D = 2g(1 + cos θ)` it becomes, without division by g,
+/// `ξ = (1 − g)(1 + cos θ) / (√D·((1 + g) + √D))`, D as in [`hg_eval_from_ends`], and by
+/// the mirror symmetry `1 − ξ = (1 + g)(1 − cos θ) / (√D·((1 − g) + √D))`. Every factor is
+/// positive, so both are accurate to a few ulps relative for every g, including at both
+/// peaks; the first is returned where it is ≤ ½, else 1 minus the second.
+///
+/// # Edge cases
+/// - `one_plus_cos` = 0 gives 0, `one_minus_cos` = 0 gives 1 (when the other distance is
+///   at least 1); g = 0 gives `one_plus_cos`/2 (or 1 − `one_minus_cos`/2 above ½).
+/// - Distances outside [0, 2] are clamped (NaN → 0); g to ±[`G_LIMIT`] (NaN → 0). The
+///   result is in [0, 1].
+///
+/// See also [`invert_hg_cos`], [`sample_hg_cos`].
+#[must_use]
+pub fn invert_hg_from_ends(g: f32, one_minus_cos: f32, one_plus_cos: f32) -> f32 {
+    let g = clamp_g(g);
+    let a = clamp_end(one_minus_cos);
+    let b = clamp_end(one_plus_cos);
+    let den = hg_denominator(g, a, b);
+    let sqrt_den = libm::sqrtf(den);
+    let xi = ((1.0 - g) * b) / (sqrt_den * ((1.0 + g) + sqrt_den));
+    if xi <= 0.5 {
+        xi
+    } else {
+        // Near 1, return 1 − (1 − ξ) from the mirrored form, which is accurate relative to
+        // 1 − ξ: the result is then within about an ulp of the exact CDF absolutely.
+        let one_minus_xi = ((1.0 + g) * a) / (sqrt_den * ((1.0 - g) + sqrt_den));
+        (1.0 - one_minus_xi).max(0.0)
+    }
+}
+
+/// A sampled propagation direction with its cosine to the incoming one and its pdf.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PhaseSample {
+    /// The new propagation direction ω', unit within 1e-6.
+    pub direction: Vec3,
+    /// cos θ = ω·ω', as sampled (not recomputed from `direction`).
+    pub cos_theta: f32,
+    /// p(cos θ) per steradian, the density with which `direction` was drawn.
+    pub pdf: f32,
+}
+
+/// A new propagation direction after scattering, drawn exactly from the Henyey-Greenstein
+/// distribution around `incoming` (SPEC §2).
+///
+/// cos θ from [`sample_hg_cos`]`(g, xi1)`, φ = 2π·`xi2` (sin φ, cos φ by `libm::sincosf`),
+/// and in the frame (t, b, n) = [`Frame::from_direction_or_z`]`(incoming)` (Duff et al.
+/// 2017) `ω' = sin θ·(cos φ·t + sin φ·b) + cos θ·n`, with sin θ = √(sin²θ) from the
+/// sampler's `a·b` (never √(1 − cos²θ)). `pdf` = [`hg_eval_from_ends`] of the sampler's
+/// (1 − cos θ, 1 + cos θ): for g ≥ 0 this is bit for bit
+/// [`hg_eval_one_minus_cos`]`(g, 1 − cos θ)`, accurate at the forward peak; for g < 0 it
+/// uses 1 + cos θ, accurate at the backward peak.
+///
+/// |ω'| is within 1e-6 of 1 without renormalisation (measured: see `kernel/tests/phase.rs`)
+/// when `incoming` is unit within [`crate::frame::UNIT_NORM2_TOLERANCE`].
+///
+/// # Edge cases
+/// - `incoming` farther from unit than that tolerance is normalised first; zero, NaN or
+///   infinite `incoming` is taken as +z.
+/// - g, `xi1` as in [`sample_hg_cos`]; `xi2` clamped to [0, [`XI_MAX`]] (NaN → 0). g = 0
+///   samples the sphere uniformly (pdf 1/(4π)); `xi1` = 0 gives ω' = −n exactly.
+/// - Always finite.
+///
+/// See also [`hg_pdf`] (the pdf of a given direction) and [`sample_hg_cos`].
+#[must_use]
+pub fn sample_hg(g: f32, incoming: Vec3, xi1: f32, xi2: f32) -> PhaseSample {
+    let frame = Frame::from_direction_or_z(incoming);
+    let s = sample_hg_cos(g, xi1);
+    let phi = core::f32::consts::TAU * clamp_xi(xi2);
+    let (sin_phi, cos_phi) = libm::sincosf(phi);
+    let sin_theta = libm::sqrtf(s.sin2_theta);
+    let direction = (frame.tangent * cos_phi + frame.bitangent * sin_phi) * sin_theta
+        + frame.normal * s.cos_theta;
+    PhaseSample {
+        direction,
+        cos_theta: s.cos_theta,
+        pdf: hg_eval_from_ends(g, s.one_minus_cos, s.one_plus_cos),
+    }
+}
+
+/// The density per steradian with which [`sample_hg`] draws `outgoing` around `incoming`:
+/// p(cos θ), cos θ = ω·ω'.
+///
+/// The value is [`hg_eval`]`(g, ω·ω')`, but computed from the chords
+/// `1 − cos θ = |ω − ω'|²/2` and `1 + cos θ = |ω + ω'|²/2` through
+/// [`hg_eval_from_ends`]: for near-unit vectors (|ω|² = 1 + 2δ) the chord carries the norm
+/// error only to second order, (δ − δ')²/2, where the dot product carries δ + δ' in full,
+/// so the pdf stays accurate at the peaks of g → ±1, where an f32 dot product cannot
+/// resolve the angle.
+///
+/// # Edge cases
+/// - Each vector farther from unit than [`crate::frame::UNIT_NORM2_TOLERANCE`] is
+///   normalised first; zero, NaN or infinite vectors are taken as +z.
+/// - g clamped to ±[`G_LIMIT`] (NaN → 0). Always finite and positive.
+///
+/// See also [`sample_hg`], [`hg_eval`].
+#[must_use]
+pub fn hg_pdf(g: f32, incoming: Vec3, outgoing: Vec3) -> f32 {
+    let w = unit_or_z(incoming);
+    let w_out = unit_or_z(outgoing);
+    let minus = w - w_out;
+    let plus = w + w_out;
+    hg_eval_from_ends(g, 0.5 * minus.dot(minus), 0.5 * plus.dot(plus))
+}
