@@ -352,3 +352,123 @@ fn hybrid_switches_only_in_the_core_and_hands_over_w_times_reduced_albedo() {
         assert!(switched > 1000, "most photons reach the core: {switched}");
     }
 }
+
+/// Unit irradiance everywhere on the surface (η = 1, so F_t = 1).
+struct UnitIrradiance;
+impl sss_kernel::walk::Irradiance for UnitIrradiance {
+    fn irradiance(&mut self, _: Vec3, _: Vec3) -> f32 {
+        1.0
+    }
+}
+
+#[test]
+fn planar_handoff_is_w_iso_times_the_dipole_total_over_pi() {
+    use sss_kernel::dipole::Dipole;
+    use sss_kernel::walk::{Handoff, PlanarHandoff};
+    let medium = Medium::new(0.01, 0.99, 0.0, 1.0).unwrap();
+    let dipole = Dipole::new(&medium);
+    let mut handoff = PlanarHandoff {
+        dipole: &dipole,
+        irradiance: UnitIrradiance,
+    };
+    for (k, depth) in [0.5_f32, 1.0, 3.0, 10.0].into_iter().enumerate() {
+        let source = IsotropicSource {
+            position: Vec3::new(0.0, 0.0, -depth),
+            centre: Vec3::ZERO,
+            normal: Vec3::Z,
+            depth,
+            weight: 0.7,
+            events: 4,
+        };
+        let value = handoff.uniform_diffuse(&source, &mut stream(11, k as u64));
+        let expected = 0.7 * dipole.corrected(depth).total() / std::f64::consts::PI;
+        assert!((f64::from(value) - expected).abs() <= 1e-6 * expected);
+    }
+}
+
+/// Photon-side radiance near the normal, hybrid: the exits in the cone plus the dipole's
+/// light as uniform-diffuse radiance, Σ w_iso · R_da,total / π (integrated over the
+/// surface, per unit incident flux).
+struct HybridRadiance<'a> {
+    cone: ConeRadiance,
+    dipole: &'a sss_kernel::dipole::Dipole,
+    diffuse: f64,
+}
+impl Tally for HybridRadiance<'_> {
+    fn exit(&mut self, point: Vec3, direction: Vec3, weight: f32) {
+        self.cone.exit(point, direction, weight);
+    }
+    fn switch(&mut self, source: &IsotropicSource) {
+        self.diffuse +=
+            f64::from(source.weight) * source.dipole(self.dipole).total() / std::f64::consts::PI;
+    }
+}
+
+#[test]
+fn hybrid_eye_walk_matches_the_hybrid_photon_walk_by_reciprocity() {
+    // Normal incidence and normal exit under uniform light, σs/σa = 100: the eye-side
+    // hybrid (next-event estimation plus the planar hand-off) and the light-side hybrid
+    // (cone exits plus the dipole's uniform-diffuse radiance) estimate the same quantity.
+    // Both read below pure MC (0.885 × for `paper`, 0.924 × for `nearest`, measured): the
+    // uniform-diffuse assumption of the dipole at the collimated end; that is the
+    // method's bias, not checked here.
+    use sss_kernel::dipole::Dipole;
+    use sss_kernel::walk::PlanarHandoff;
+    let medium = Medium::new(1.0 / 101.0, 100.0 / 101.0, 0.0, 1.0).unwrap();
+    let dipole = Dipole::new(&medium);
+    let (start, _) = normal_incidence(1.0);
+    for placement in [SourcePlacement::Paper, SourcePlacement::Nearest] {
+        let config = WalkConfig::with_method(Method::Hybrid(placement));
+        let eye: Vec<f64> = (0..100_000)
+            .map(|k| {
+                let mut light = Overhead {
+                    sigma_t: medium.sigma_t(),
+                };
+                let mut handoff = PlanarHandoff {
+                    dipole: &dipole,
+                    irradiance: UnitIrradiance,
+                };
+                eye_walk(
+                    &medium,
+                    &HalfSpace,
+                    &config,
+                    &start,
+                    &mut light,
+                    &mut handoff,
+                    &mut (),
+                    &mut stream(22, k),
+                )
+                .radiance()
+            })
+            .collect();
+        let photons: Vec<f64> = (0..1_000_000)
+            .map(|k| {
+                let mut tally = HybridRadiance {
+                    cone: ConeRadiance {
+                        mu1: 0.98,
+                        value: 0.0,
+                    },
+                    dipole: &dipole,
+                    diffuse: 0.0,
+                };
+                photon_walk(
+                    &medium,
+                    &HalfSpace,
+                    &config,
+                    &start,
+                    &mut tally,
+                    &mut stream(7, k),
+                );
+                tally.cone.value + tally.diffuse
+            })
+            .collect();
+        let (eye_mean, eye_err) = mean_and_stderr(&eye);
+        let (photon_mean, photon_err) = mean_and_stderr(&photons);
+        let combined = (eye_err.powi(2) + photon_err.powi(2)).sqrt();
+        assert!(
+            (eye_mean - photon_mean).abs() < 4.0 * combined,
+            "{placement:?}: eye {eye_mean} ± {eye_err}, photons {photon_mean} ± {photon_err}"
+        );
+        assert!(combined < 0.01 * eye_mean);
+    }
+}
