@@ -45,7 +45,14 @@ fn main() -> Result<(), MediumError> {
     let mut events = 0_u64;
     for photon in 0..photons {
         let mut stream = rng::stream(1, photon);
-        let summary = photon_walk(&medium, &HalfSpace, &config, &start, &mut tally, &mut stream);
+        let summary = photon_walk(
+            &medium,
+            &HalfSpace,
+            &config,
+            &start,
+            &mut tally,
+            &mut stream,
+        );
         events += u64::from(summary.events);
     }
     println!(

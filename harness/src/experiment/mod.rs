@@ -1,0 +1,4 @@
+//! The estimators of the paper's experiments (SPEC §9), independent of the command line.
+
+pub mod events;
+pub mod slab;

@@ -1,0 +1,798 @@
+//! E1 (SPEC §9, the paper's Fig. 5a): a pencil beam at normal incidence on a
+//! semi-infinite half-space; the radially resolved diffuse reflectance R(r) by pure Monte
+//! Carlo, by the hybrid method (either source placement) and by the Jensen dipole.
+//!
+//! ## Conventions
+//! * The beam arrives along −z at the origin of [`HalfSpace`] (surface z = 0). Its entry
+//!   is MCML's deterministic specular term: the fraction F_r(η, 1) = ((η−1)/(η+1))² is
+//!   reported as `specular` and never enters R or `rd_total`; every photon starts at the
+//!   origin with weight F_t = 1 − F_r ([`pencil_beam`]).
+//! * Everything is **per incident photon**: ring sums are divided by the number of photons
+//!   and, for R(r), by the ring's area π((i+1)² − i²)Δr², so R(r) is a density per unit
+//!   area averaged over the ring [iΔr, (i+1)Δr). `rd_total` counts all diffuse
+//!   reflectance, beyond the last ring too.
+//! * **Dipole** (**choice**): Jensen's R_d is the response to unit power *entering* the
+//!   medium, so to compare with MC per incident photon it is multiplied by the entry's
+//!   F_t: R(r) = F_t · ∫ R_d 2πr dr / area (exact ring integral), `rd_total` = F_t ·
+//!   closed form (SPEC §5). At η = 1, F_t = 1.
+//! * **Hybrid, `paper` placement**: the corrected dipole is centred on the entry point
+//!   (the origin), so a switched photon adds w_iso times the *exact* ring integral of
+//!   R_da(r; z_ra) to every ring, and w_iso · total to `rd_total`. The ring integrals come
+//!   from the tails T(r) = ∫_r^∞ R_da 2πr dr at the Δr-spaced edges, ring i = T(r_i) −
+//!   T(r_{i+1}): one exp and one sqrt per edge and term, i.e. about 2·(bins + 1) of each per
+//!   switched photon, which dominates the hybrid's cost in this experiment (it is the
+//!   price of a noise-free histogram; a renderer evaluates R_da once per sample). The
+//!   difference of two tails loses at most log₁₀(T/ring) digits of f64 (≈ 2 for the
+//!   default rings), far below the statistical error.
+//! * **Hybrid, `nearest` placement**: the dipole is centred on the surface point nearest
+//!   to p_iso, off the beam axis, so the rings around the origin are not rings around the
+//!   source. After the walk returns, [`NEAREST_SAMPLES`] surface points are drawn from
+//!   R_da's exact radial sampler around the centre (uniform azimuth), using the photon's
+//!   own stream (the tally never draws during the walk), and each adds w_iso·total/K to
+//!   the ring that contains its distance from the origin; `rd_total` gets w_iso · total
+//!   exactly.
+//! * Standard errors are from per-photon contributions: for each ring (and for
+//!   `rd_total`, and each band) the tally keeps the sum and the sum of squares of every
+//!   photon's contribution, so correlations between the rings of one photon do not bias a
+//!   band's error.
+
+use std::time::Instant;
+
+use indicatif::ProgressBar;
+use sss_kernel::dipole::{Dipole, DipolePair};
+use sss_kernel::frame::Frame;
+use sss_kernel::geometry::{HalfSpace, SurfacePoint};
+use sss_kernel::hybrid::{IsotropicSource, SourcePlacement};
+use sss_kernel::rng::{stream, unit_f32, unit_f64};
+use sss_kernel::walk::{
+    photon_walk, refract_in, Ledger, Method, Outcome, PathStart, Tally, WalkConfig,
+};
+use sss_kernel::{Medium, Vec3};
+
+use crate::parallel::{chunk_range, Merge, Runner};
+use crate::stats::mean_and_stderr;
+
+/// Surface points sampled per switched photon with the `nearest` placement.
+pub const NEAREST_SAMPLES: usize = 4;
+
+/// The bands of the acceptance criteria, in units of ℓ': ring averages pooled
+/// over [0.2, 0.5), [0.5, 1), [1, 2), [2, 3), [3, 5) ℓ'.
+pub const ACCEPTANCE_BANDS: [(f64, f64); 5] =
+    [(0.2, 0.5), (0.5, 1.0), (1.0, 2.0), (2.0, 3.0), (3.0, 5.0)];
+
+/// Which estimator of R(r) to run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SlabMethod {
+    /// Pure Monte Carlo (implicit absorption with roulette).
+    MonteCarlo,
+    /// The hybrid method with the given source placement.
+    Hybrid(SourcePlacement),
+    /// The Jensen dipole, closed form (no photons).
+    Dipole,
+}
+
+impl SlabMethod {
+    /// The method's name in the JSON and on the command line: `mc`, `hybrid`, `dipole`.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::MonteCarlo => "mc",
+            Self::Hybrid(_) => "hybrid",
+            Self::Dipole => "dipole",
+        }
+    }
+
+    /// The hybrid's source placement (`None` for the others).
+    #[must_use]
+    pub const fn placement(self) -> Option<SourcePlacement> {
+        match self {
+            Self::Hybrid(p) => Some(p),
+            _ => None,
+        }
+    }
+
+    /// A label for tables and plots: `mc`, `hybrid (paper)`, `dipole`.
+    #[must_use]
+    pub fn label(self) -> String {
+        match self {
+            Self::Hybrid(p) => format!("hybrid ({})", p.name()),
+            other => other.name().to_string(),
+        }
+    }
+}
+
+/// The radial histogram: `bins` rings of width `dr` around the origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rings {
+    /// Ring width Δr (> 0, finite), in the medium's length unit.
+    pub dr: f64,
+    /// Number of rings (≥ 1).
+    pub bins: usize,
+}
+
+impl Rings {
+    /// The inner radius of ring `i`, iΔr (also the outer radius of ring i − 1).
+    #[must_use]
+    pub fn edge(&self, i: usize) -> f64 {
+        i as f64 * self.dr
+    }
+
+    /// The centre of ring `i`, (i + ½)Δr.
+    #[must_use]
+    pub fn centre(&self, i: usize) -> f64 {
+        (i as f64 + 0.5) * self.dr
+    }
+
+    /// The area of ring `i`, π((i+1)² − i²)Δr² = π(2i + 1)Δr².
+    #[must_use]
+    pub fn area(&self, i: usize) -> f64 {
+        std::f64::consts::PI * (2.0 * i as f64 + 1.0) * self.dr * self.dr
+    }
+
+    /// The ring containing radius `r` ≥ 0, `None` beyond the last ring (or for NaN).
+    #[must_use]
+    pub fn index(&self, r: f64) -> Option<usize> {
+        let x = r / self.dr;
+        if x >= 0.0 && x < self.bins as f64 {
+            Some((x as usize).min(self.bins - 1))
+        } else {
+            None
+        }
+    }
+
+    /// The rings whose centres lie in `[lo, hi)`, as an index range (possibly empty).
+    #[must_use]
+    pub fn within(&self, lo: f64, hi: f64) -> std::ops::Range<usize> {
+        let first = (0..self.bins)
+            .find(|&i| self.centre(i) >= lo)
+            .unwrap_or(self.bins);
+        let end = (first..self.bins)
+            .find(|&i| self.centre(i) >= hi)
+            .unwrap_or(self.bins);
+        first..end
+    }
+}
+
+/// What E1 runs on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SlabConfig {
+    /// The medium (validated).
+    pub medium: Medium,
+    /// Photons traced (≥ 1).
+    pub photons: u64,
+    /// Global seed: photon i draws from `stream(seed, i)`.
+    pub seed: u64,
+    /// The radial histogram.
+    pub rings: Rings,
+    /// The event bound of a path (`WalkConfig::max_events`).
+    pub max_events: u32,
+}
+
+/// The pencil beam of E1: light along −z entering at the origin, and its specular part.
+///
+/// Returns the path start (origin, normal +z, refracted direction, weight F_t) and F_r.
+#[must_use]
+pub fn pencil_beam(medium: &Medium) -> (PathStart, f32) {
+    let refraction = refract_in(-Vec3::Z, Vec3::Z, medium.eta());
+    let start = PathStart {
+        entry: SurfacePoint {
+            point: Vec3::ZERO,
+            normal: Vec3::Z,
+            distance: 0.0,
+        },
+        direction: refraction.direction,
+        weight: refraction.transmittance,
+    };
+    (start, refraction.specular)
+}
+
+/// The energy ledgers of many photons, summed in f64 (see `sss_kernel::walk::Ledger`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LedgerTotals {
+    /// Weight that entered.
+    pub incident: f64,
+    /// Weight that left through the surface.
+    pub exited: f64,
+    /// Weight absorbed.
+    pub absorbed: f64,
+    /// Weight handed to the dipole (hybrid).
+    pub dipole: f64,
+    /// Weight left in truncated paths.
+    pub truncated: f64,
+    /// Net weight removed by roulette (zero in expectation).
+    pub roulette: f64,
+    /// The largest |imbalance| / incident of any one photon.
+    pub max_photon_imbalance: f64,
+}
+
+impl LedgerTotals {
+    /// Adds one photon's ledger.
+    pub fn add(&mut self, ledger: &Ledger) {
+        self.incident += ledger.incident;
+        self.exited += ledger.exited;
+        self.absorbed += ledger.absorbed;
+        self.dipole += ledger.dipole;
+        self.truncated += ledger.truncated;
+        self.roulette += ledger.roulette;
+        let relative = ledger.imbalance().abs() / ledger.incident.max(f64::MIN_POSITIVE);
+        self.max_photon_imbalance = self.max_photon_imbalance.max(relative);
+    }
+
+    /// `incident − (exited + absorbed + dipole + truncated + roulette)`: 0 to rounding.
+    #[must_use]
+    pub fn imbalance(&self) -> f64 {
+        self.incident - (self.exited + self.absorbed + self.dipole + self.truncated + self.roulette)
+    }
+}
+
+impl Merge for LedgerTotals {
+    fn merge(&mut self, other: &Self) {
+        self.incident += other.incident;
+        self.exited += other.exited;
+        self.absorbed += other.absorbed;
+        self.dipole += other.dipole;
+        self.truncated += other.truncated;
+        self.roulette += other.roulette;
+        self.max_photon_imbalance = self.max_photon_imbalance.max(other.max_photon_imbalance);
+    }
+}
+
+/// Per-photon ledger tolerance checked by a debug assertion: the kernel's books balance
+/// to f64 rounding of f32 weights, orders of magnitude below this.
+const LEDGER_TOLERANCE: f64 = 1e-9;
+
+/// Sums of per-photon contributions: the tally of one chunk, and of a whole run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RadialTally {
+    /// Photons tallied.
+    pub photons: u64,
+    /// Σ over photons of each photon's contribution to ring i.
+    pub sum: Vec<f64>,
+    /// Σ over photons of the square of each photon's contribution to ring i.
+    pub sum_sq: Vec<f64>,
+    /// Σ of each photon's diffuse reflectance (all radii).
+    pub total: f64,
+    /// Σ of its squares.
+    pub total_sq: f64,
+    /// Σ and Σ² of each photon's contribution to each band (rings pooled).
+    pub band_sum: Vec<f64>,
+    /// See `band_sum`.
+    pub band_sum_sq: Vec<f64>,
+    /// Σ of scattering events.
+    pub events: u64,
+    /// Photons that ended truncated.
+    pub truncated: u64,
+    /// The summed energy ledger.
+    pub ledger: LedgerTotals,
+}
+
+impl RadialTally {
+    /// An empty tally for `bins` rings and `bands` bands.
+    #[must_use]
+    pub fn new(bins: usize, bands: usize) -> Self {
+        Self {
+            photons: 0,
+            sum: vec![0.0; bins],
+            sum_sq: vec![0.0; bins],
+            total: 0.0,
+            total_sq: 0.0,
+            band_sum: vec![0.0; bands],
+            band_sum_sq: vec![0.0; bands],
+            events: 0,
+            truncated: 0,
+            ledger: LedgerTotals::default(),
+        }
+    }
+}
+
+impl Merge for RadialTally {
+    fn merge(&mut self, other: &Self) {
+        self.photons += other.photons;
+        for (a, b) in self.sum.iter_mut().zip(&other.sum) {
+            *a += b;
+        }
+        for (a, b) in self.sum_sq.iter_mut().zip(&other.sum_sq) {
+            *a += b;
+        }
+        self.total += other.total;
+        self.total_sq += other.total_sq;
+        for (a, b) in self.band_sum.iter_mut().zip(&other.band_sum) {
+            *a += b;
+        }
+        for (a, b) in self.band_sum_sq.iter_mut().zip(&other.band_sum_sq) {
+            *a += b;
+        }
+        self.events += other.events;
+        self.truncated += other.truncated;
+        self.ledger.merge(&other.ledger);
+    }
+}
+
+/// What one photon's walk reported: its exit, or its isotropic source (the kernel's
+/// [`Tally`] for one walk; post-processed after the walk returns).
+#[derive(Clone, Copy, Debug, Default)]
+struct PhotonRecord {
+    exit: Option<(Vec3, f32)>,
+    source: Option<IsotropicSource>,
+}
+
+impl Tally for PhotonRecord {
+    fn exit(&mut self, point: Vec3, _direction: Vec3, weight: f32) {
+        self.exit = Some((point, weight));
+    }
+    fn switch(&mut self, source: &IsotropicSource) {
+        self.source = Some(*source);
+    }
+}
+
+/// One band of pooled rings, in length units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Band {
+    /// Inner radius (inclusive), length units.
+    pub from: f64,
+    /// Outer radius (exclusive), length units.
+    pub to: f64,
+    /// Ring-area-weighted mean of R over the band's rings (rings whose centres lie in
+    /// [from, to)), per unit area per incident photon.
+    pub value: f64,
+    /// Its standard error (from per-photon band contributions; 0 for the dipole).
+    pub stderr: f64,
+}
+
+/// The result of one method on E1.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SlabResult {
+    /// The method.
+    pub method: SlabMethod,
+    /// Photons traced (0 for the dipole).
+    pub photons: u64,
+    /// The seed.
+    pub seed: u64,
+    /// The rings.
+    pub rings: Rings,
+    /// Ring centres.
+    pub r: Vec<f64>,
+    /// R(r), ring averages per unit area per incident photon.
+    pub values: Vec<f64>,
+    /// Standard errors of `values` (0 for the dipole).
+    pub stderr: Vec<f64>,
+    /// Total diffuse reflectance per incident photon (all radii).
+    pub rd_total: f64,
+    /// Its standard error.
+    pub rd_total_stderr: f64,
+    /// Specular reflectance F_r at normal incidence (not in R or `rd_total`).
+    pub specular: f64,
+    /// Mean scattering events per photon (0 for the dipole).
+    pub mean_events: f64,
+    /// Photons that reached the event bound.
+    pub truncated: u64,
+    /// The summed energy ledger (`None` for the dipole).
+    pub ledger: Option<LedgerTotals>,
+    /// The acceptance bands ([`ACCEPTANCE_BANDS`] × ℓ').
+    pub bands: Vec<Band>,
+    /// Wall-clock seconds of the run.
+    pub seconds: f64,
+}
+
+/// Everything a chunk needs, computed once per run.
+pub struct SlabRun {
+    config: SlabConfig,
+    method: SlabMethod,
+    walk: WalkConfig,
+    start: PathStart,
+    specular: f32,
+    dipole: Dipole,
+    /// Ring index ranges of the bands, and the bands in length units.
+    bands: Vec<(std::ops::Range<usize>, f64, f64)>,
+}
+
+impl SlabRun {
+    /// Prepares `method` on `config`.
+    #[must_use]
+    pub fn new(config: &SlabConfig, method: SlabMethod) -> Self {
+        let (start, specular) = pencil_beam(&config.medium);
+        let walk_method = match method {
+            SlabMethod::Hybrid(placement) => Method::Hybrid(placement),
+            SlabMethod::MonteCarlo | SlabMethod::Dipole => Method::MonteCarlo,
+        };
+        let walk = WalkConfig {
+            max_events: config.max_events,
+            ..WalkConfig::with_method(walk_method)
+        };
+        let mfp = f64::from(config.medium.transport_mfp());
+        let bands = ACCEPTANCE_BANDS
+            .iter()
+            .map(|&(lo, hi)| (config.rings.within(lo * mfp, hi * mfp), lo * mfp, hi * mfp))
+            .collect();
+        Self {
+            config: *config,
+            method,
+            walk,
+            start,
+            specular,
+            dipole: Dipole::new(&config.medium),
+            bands,
+        }
+    }
+
+    /// An empty tally of this run's shape.
+    #[must_use]
+    pub fn empty(&self) -> RadialTally {
+        RadialTally::new(self.config.rings.bins, self.bands.len())
+    }
+
+    /// The tally of chunk `chunk` (photons [`chunk_range`]`(photons, chunk)`): the unit of
+    /// parallel work, and of sharding a run across machines. Depends only on the run and
+    /// `chunk`. The dipole method traces no photons and returns an empty tally.
+    #[must_use]
+    pub fn chunk(&self, chunk: u64) -> RadialTally {
+        let mut tally = self.empty();
+        if self.method == SlabMethod::Dipole {
+            return tally;
+        }
+        let rings = self.config.rings;
+        let mut contribution = vec![0.0_f64; rings.bins];
+        let mut tails = vec![0.0_f64; rings.bins + 1];
+        for index in chunk_range(self.config.photons, chunk) {
+            let mut rng = stream(self.config.seed, index);
+            let mut record = PhotonRecord::default();
+            let summary = photon_walk(
+                &self.config.medium,
+                &HalfSpace,
+                &self.walk,
+                &self.start,
+                &mut record,
+                &mut rng,
+            );
+            debug_assert!(
+                summary.ledger.imbalance().abs() <= LEDGER_TOLERANCE * summary.ledger.incident,
+                "photon {index}: ledger {:?} does not balance",
+                summary.ledger
+            );
+            tally.photons += 1;
+            tally.events += u64::from(summary.events);
+            if summary.outcome == Outcome::Truncated {
+                tally.truncated += 1;
+            }
+            tally.ledger.add(&summary.ledger);
+
+            if let Some((point, weight)) = record.exit {
+                // One exit: one ring (or none, beyond the last).
+                let w = f64::from(weight);
+                let r = f64::from(point.x).hypot(f64::from(point.y));
+                if let Some(i) = rings.index(r) {
+                    self.add_sparse(&mut tally, &[(i, w)]);
+                }
+                tally.total += w;
+                tally.total_sq += w * w;
+            } else if let Some(source) = record.source {
+                let w = f64::from(source.weight);
+                let pair = source.dipole(&self.dipole);
+                let photon_total = w * pair.total();
+                tally.total += photon_total;
+                tally.total_sq += photon_total * photon_total;
+                match source_placement(self.method) {
+                    SourcePlacement::Paper => {
+                        ring_integrals(&pair, &rings, &mut tails, &mut contribution);
+                        for c in &mut contribution {
+                            *c *= w;
+                        }
+                        self.add_dense(&mut tally, &contribution);
+                    }
+                    SourcePlacement::Nearest => {
+                        let hits = sample_nearest(&source, &pair, &rings, photon_total, &mut rng);
+                        self.add_sparse(&mut tally, &hits[..]);
+                    }
+                }
+            }
+        }
+        tally
+    }
+
+    /// Adds one photon's contributions to every ring (`contribution[i]` for ring i).
+    fn add_dense(&self, tally: &mut RadialTally, contribution: &[f64]) {
+        for ((s, s2), &c) in tally
+            .sum
+            .iter_mut()
+            .zip(&mut tally.sum_sq)
+            .zip(contribution)
+        {
+            *s += c;
+            *s2 += c * c;
+        }
+        for (b, (range, _, _)) in self.bands.iter().enumerate() {
+            let c: f64 = contribution[range.clone()].iter().sum();
+            tally.band_sum[b] += c;
+            tally.band_sum_sq[b] += c * c;
+        }
+    }
+
+    /// Adds one photon's contributions to a few rings: `(ring, value)` pairs with
+    /// distinct rings.
+    fn add_sparse(&self, tally: &mut RadialTally, hits: &[(usize, f64)]) {
+        for &(i, c) in hits {
+            tally.sum[i] += c;
+            tally.sum_sq[i] += c * c;
+        }
+        for (b, (range, _, _)) in self.bands.iter().enumerate() {
+            let c: f64 = hits
+                .iter()
+                .filter(|(i, _)| range.contains(i))
+                .map(|&(_, c)| c)
+                .sum();
+            if c != 0.0 {
+                tally.band_sum[b] += c;
+                tally.band_sum_sq[b] += c * c;
+            }
+        }
+    }
+
+    /// Turns the run's merged tally into R(r), totals and errors.
+    #[must_use]
+    pub fn finish(&self, tally: &RadialTally, seconds: f64) -> SlabResult {
+        let rings = self.config.rings;
+        let r: Vec<f64> = (0..rings.bins).map(|i| rings.centre(i)).collect();
+        let specular = f64::from(self.specular);
+        if self.method == SlabMethod::Dipole {
+            return self.finish_dipole(r, seconds);
+        }
+        let n = tally.photons;
+        let (values, stderr): (Vec<f64>, Vec<f64>) = (0..rings.bins)
+            .map(|i| {
+                let (mean, se) = mean_and_stderr(tally.sum[i], tally.sum_sq[i], n);
+                let area = rings.area(i);
+                (mean / area, se / area)
+            })
+            .unzip();
+        let (rd_total, rd_total_stderr) = mean_and_stderr(tally.total, tally.total_sq, n);
+        let bands = self
+            .bands
+            .iter()
+            .enumerate()
+            .map(|(b, (range, from, to))| {
+                let area: f64 = range.clone().map(|i| rings.area(i)).sum();
+                let (mean, se) = mean_and_stderr(tally.band_sum[b], tally.band_sum_sq[b], n);
+                let (value, stderr) = if area > 0.0 {
+                    (mean / area, se / area)
+                } else {
+                    (0.0, 0.0)
+                };
+                Band {
+                    from: *from,
+                    to: *to,
+                    value,
+                    stderr,
+                }
+            })
+            .collect();
+        SlabResult {
+            method: self.method,
+            photons: n,
+            seed: self.config.seed,
+            rings,
+            r,
+            values,
+            stderr,
+            rd_total,
+            rd_total_stderr,
+            specular,
+            mean_events: if n > 0 {
+                tally.events as f64 / n as f64
+            } else {
+                0.0
+            },
+            truncated: tally.truncated,
+            ledger: Some(tally.ledger),
+            bands,
+            seconds,
+        }
+    }
+
+    /// The dipole's closed forms, scaled by the entry's F_t (module docs).
+    fn finish_dipole(&self, r: Vec<f64>, seconds: f64) -> SlabResult {
+        let rings = self.config.rings;
+        let f_t = f64::from(self.start.weight);
+        let albedo = self.dipole.reduced_albedo();
+        let pair = self.dipole.pair();
+        let ring_power: Vec<f64> = (0..rings.bins)
+            .map(|i| f_t * albedo * pair.ring(rings.edge(i), rings.edge(i + 1)))
+            .collect();
+        let values = ring_power
+            .iter()
+            .enumerate()
+            .map(|(i, p)| p / rings.area(i))
+            .collect();
+        let bands = self
+            .bands
+            .iter()
+            .map(|(range, from, to)| {
+                let area: f64 = range.clone().map(|i| rings.area(i)).sum();
+                let power: f64 = ring_power[range.clone()].iter().sum();
+                Band {
+                    from: *from,
+                    to: *to,
+                    value: if area > 0.0 { power / area } else { 0.0 },
+                    stderr: 0.0,
+                }
+            })
+            .collect();
+        SlabResult {
+            method: self.method,
+            photons: 0,
+            seed: self.config.seed,
+            rings,
+            r,
+            values,
+            stderr: vec![0.0; rings.bins],
+            rd_total: f_t * self.dipole.rd_total(),
+            rd_total_stderr: 0.0,
+            specular: f64::from(self.specular),
+            mean_events: 0.0,
+            truncated: 0,
+            ledger: None,
+            bands,
+            seconds,
+        }
+    }
+}
+
+fn source_placement(method: SlabMethod) -> SourcePlacement {
+    method.placement().unwrap_or_default()
+}
+
+/// The exact ring integrals of a unit-power pair centred on the origin:
+/// `ring[i] = T(r_i) − T(r_{i+1})` with the tails `T(r) = ∫_r^∞ pair 2πr dr =
+/// pair.total() · pair.ccdf(r)` at the ring edges (module docs). `tails` has `bins + 1` entries, `ring` has `bins`.
+pub fn ring_integrals(pair: &DipolePair, rings: &Rings, tails: &mut [f64], ring: &mut [f64]) {
+    // T(r) = total · P(R ≥ r): the kernel's complementary CDF is accurate in the tail
+    // and costs one sqrt and one exp per term (`pair.ring(r, ∞)` is the same integral).
+    let total = pair.total();
+    for (j, t) in tails.iter_mut().enumerate() {
+        *t = total * pair.ccdf(rings.edge(j));
+    }
+    for (i, c) in ring.iter_mut().enumerate() {
+        // Tails decrease with r; clamp a rounding-level negative difference to 0.
+        *c = (tails[i] - tails[i + 1]).max(0.0);
+    }
+}
+
+/// The `nearest` placement's surface samples: [`NEAREST_SAMPLES`] points at radii drawn
+/// from the pair's exact radial sampler around the source's centre, uniform in azimuth
+/// (in the tangent plane of the centre's normal), each carrying `photon_total / K`.
+/// Returns `(ring, value)` pairs with distinct rings (samples beyond the last ring are
+/// dropped: they count in `rd_total` only).
+fn sample_nearest(
+    source: &IsotropicSource,
+    pair: &DipolePair,
+    rings: &Rings,
+    photon_total: f64,
+    rng: &mut sss_kernel::rng::Stream,
+) -> Vec<(usize, f64)> {
+    let frame = Frame::from_direction_or_z(source.normal);
+    let share = photon_total / NEAREST_SAMPLES as f64;
+    let wide = |v: Vec3| [f64::from(v.x), f64::from(v.y), f64::from(v.z)];
+    let (centre, t, b) = (
+        wide(source.centre),
+        wide(frame.tangent),
+        wide(frame.bitangent),
+    );
+    let mut hits: Vec<(usize, f64)> = Vec::with_capacity(NEAREST_SAMPLES);
+    for _ in 0..NEAREST_SAMPLES {
+        let (xi_term, xi_radius) = (unit_f32(rng), unit_f32(rng));
+        let phi = std::f64::consts::TAU * unit_f64(rng);
+        let radius = f64::from(pair.sample_radius(xi_term, xi_radius).radius);
+        let (cos, sin) = (libm::cos(phi) * radius, libm::sin(phi) * radius);
+        let point: [f64; 3] = core::array::from_fn(|k| centre[k] + (t[k] * cos + b[k] * sin));
+        let distance = libm::sqrt(point[0] * point[0] + point[1] * point[1] + point[2] * point[2]);
+        if let Some(i) = rings.index(distance) {
+            match hits.iter_mut().find(|(j, _)| *j == i) {
+                Some(hit) => hit.1 += share,
+                None => hits.push((i, share)),
+            }
+        }
+    }
+    hits
+}
+
+/// Runs `method` on `config` on `runner`, advancing `progress` per chunk.
+#[must_use]
+pub fn run_slab(
+    config: &SlabConfig,
+    method: SlabMethod,
+    runner: &Runner,
+    progress: &ProgressBar,
+) -> SlabResult {
+    let started = Instant::now();
+    let run = SlabRun::new(config, method);
+    let tally = if method == SlabMethod::Dipole {
+        run.empty()
+    } else {
+        runner.run(config.photons, progress, run.empty(), |k| run.chunk(k))
+    };
+    run.finish(&tally, started.elapsed().as_secs_f64())
+}
+
+/// The ratio of two results' band values with its standard error (errors treated as
+/// independent, which overstates it when both runs share a seed), or `None` where the
+/// denominator is 0.
+#[must_use]
+pub fn band_ratio(numerator: &Band, denominator: &Band) -> Option<(f64, f64)> {
+    if denominator.value == 0.0 {
+        return None;
+    }
+    let ratio = numerator.value / denominator.value;
+    let rel_n = if numerator.value == 0.0 {
+        0.0
+    } else {
+        numerator.stderr / numerator.value
+    };
+    let rel_d = denominator.stderr / denominator.value;
+    Some((ratio, ratio.abs() * rel_n.hypot(rel_d)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn medium() -> Medium {
+        Medium::new(1.0 / 101.0, 100.0 / 101.0, 0.0, 1.0).unwrap()
+    }
+
+    #[test]
+    fn tail_differences_match_the_kernel_ring_integrals() {
+        let dipole = Dipole::new(&medium());
+        let rings = Rings { dr: 0.1, bins: 200 };
+        for z in [1e-3_f32, 0.3, 1.0, 4.0, 30.0] {
+            let pair = dipole.corrected(z);
+            let mut tails = vec![0.0; rings.bins + 1];
+            let mut ring = vec![0.0; rings.bins];
+            ring_integrals(&pair, &rings, &mut tails, &mut ring);
+            for (i, &c) in ring.iter().enumerate() {
+                let exact = pair.ring(rings.edge(i), rings.edge(i + 1));
+                let scale = exact.abs().max(1e-300);
+                assert!(
+                    (c - exact).abs() <= 1e-10 * scale + 1e-300,
+                    "z {z}, ring {i}: {c} vs {exact}"
+                );
+            }
+            let sum: f64 = ring.iter().sum::<f64>() + tails[rings.bins];
+            assert!((sum - pair.total()).abs() <= 1e-12 * pair.total());
+        }
+    }
+
+    #[test]
+    fn rings_index_and_bands() {
+        let rings = Rings { dr: 0.1, bins: 200 };
+        assert_eq!(rings.index(0.0), Some(0));
+        assert_eq!(rings.index(0.15), Some(1));
+        assert_eq!(rings.index(19.99), Some(199));
+        assert_eq!(rings.index(20.0), None);
+        assert_eq!(rings.index(f64::NAN), None);
+        assert_eq!(rings.within(0.2, 0.5), 2..5);
+        assert_eq!(rings.within(3.0, 5.0), 30..50);
+        assert_eq!(rings.within(30.0, 50.0), 200..200);
+    }
+
+    #[test]
+    fn chunk_tallies_are_reproducible() {
+        let config = SlabConfig {
+            medium: medium(),
+            photons: 5000,
+            seed: 7,
+            rings: Rings { dr: 0.1, bins: 50 },
+            max_events: 100_000,
+        };
+        for method in [
+            SlabMethod::MonteCarlo,
+            SlabMethod::Hybrid(SourcePlacement::Paper),
+            SlabMethod::Hybrid(SourcePlacement::Nearest),
+        ] {
+            let run = SlabRun::new(&config, method);
+            let a = run.chunk(1);
+            assert_eq!(a.photons, 5000 - 4096);
+            assert_eq!(a, run.chunk(1));
+            assert_ne!(a, run.chunk(0));
+            assert!(a.ledger.max_photon_imbalance <= LEDGER_TOLERANCE);
+        }
+    }
+}

@@ -1,0 +1,392 @@
+//! Plots like the paper's: Fig. 5a (R(r) on a log scale against r, [`slab_figure`]) and
+//! Fig. 6a (events per photon against σs/σa, log-log, [`events_figure`]), as PNG or SVG
+//! by the file's extension.
+//!
+//! Text is drawn with DejaVu Sans from the `dejavu` crate, registered with plotters'
+//! `ab_glyph` renderer at first use: no system font is needed, so `--plot` works on a
+//! fresh machine.
+
+use std::path::Path;
+use std::sync::OnceLock;
+
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::experiment::events::{CostMethod, EventsRow};
+use crate::experiment::slab::{SlabMethod, SlabResult};
+
+/// Image size in pixels (PNG) or user units (SVG).
+const SIZE: (u32, u32) = (960, 680);
+
+/// The font family name the plots ask for.
+const FONT: &str = "sans-serif";
+
+/// How a series is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mark {
+    /// A polyline.
+    Line,
+    /// Small circles (Monte Carlo estimates).
+    Dots,
+    /// A polyline with circles at the points.
+    LineDots,
+}
+
+/// One series of an x–y plot.
+#[derive(Clone, Debug)]
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// Points; those with a non-positive coordinate on a log axis are left out.
+    pub points: Vec<(f64, f64)>,
+    /// Colour.
+    pub color: RGBColor,
+    /// Drawing style.
+    pub mark: Mark,
+}
+
+/// An x–y plot with optional log axes.
+#[derive(Clone, Debug)]
+pub struct Figure {
+    /// Caption.
+    pub title: String,
+    /// x-axis label.
+    pub x_label: String,
+    /// y-axis label.
+    pub y_label: String,
+    /// Log-scale x axis.
+    pub x_log: bool,
+    /// Log-scale y axis.
+    pub y_log: bool,
+    /// The series.
+    pub series: Vec<Series>,
+    /// Where the legend goes (a corner the data leave empty).
+    pub legend: SeriesLabelPosition,
+}
+
+/// The output format of a plot file, from its extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// `.png`
+    Png,
+    /// `.svg`
+    Svg,
+}
+
+/// The format of `path` by its extension (case-insensitive).
+///
+/// # Errors
+/// A one-line message if the extension is neither `png` nor `svg`.
+pub fn format_of(path: &Path) -> Result<Format, String> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("png") => Ok(Format::Png),
+        Some("svg") => Ok(Format::Svg),
+        _ => Err(format!(
+            "invalid plot file {}: expected a name ending in .png or .svg",
+            path.display()
+        )),
+    }
+}
+
+/// Registers the bundled font once.
+fn ensure_font() -> Result<(), String> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| {
+        plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular()).is_ok()
+    });
+    if ok {
+        Ok(())
+    } else {
+        Err("cannot load the bundled DejaVu Sans font".to_string())
+    }
+}
+
+/// Writes `figure` to `path` (PNG or SVG by extension), creating its directory.
+///
+/// # Errors
+/// A one-line message: a bad extension, an unwritable file, or a drawing failure.
+pub fn save(path: &Path, figure: &Figure) -> Result<(), String> {
+    let format = format_of(path)?;
+    ensure_font()?;
+    super::create_parent(path)?;
+    let result = match format {
+        Format::Png => draw(BitMapBackend::new(path, SIZE).into_drawing_area(), figure),
+        Format::Svg => draw(SVGBackend::new(path, SIZE).into_drawing_area(), figure),
+    };
+    result.map_err(|e| format!("cannot draw {}: {e}", path.display()))
+}
+
+/// The range of the kept coordinates, padded (multiplicatively on a log axis).
+fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !(lo.is_finite() && hi.is_finite()) {
+        return if log { (1e-6, 1.0) } else { (0.0, 1.0) };
+    }
+    if log {
+        if hi <= lo {
+            return (lo / 10.0, hi * 10.0);
+        }
+        (lo / 1.5, hi * 1.5)
+    } else {
+        if hi <= lo {
+            return (lo - 1.0, hi + 1.0);
+        }
+        // Ring centres start at Δr/2: show the axis from 0.
+        if lo > 0.0 && lo < 0.1 * hi {
+            return (0.0, hi);
+        }
+        (lo, hi)
+    }
+}
+
+/// Whether a point can be drawn on the figure's axes.
+fn drawable(figure: &Figure, (x, y): (f64, f64)) -> bool {
+    x.is_finite() && y.is_finite() && (!figure.x_log || x > 0.0) && (!figure.y_log || y > 0.0)
+}
+
+fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, figure: &Figure) -> Result<(), String> {
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let kept = |f: fn(&(f64, f64)) -> f64| {
+        figure
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().copied())
+            .filter(|&p| drawable(figure, p))
+            .map(move |p| f(&p))
+            .collect::<Vec<f64>>()
+    };
+    let (x0, x1) = range(kept(|p| p.0).into_iter(), figure.x_log);
+    let (y0, y1) = range(kept(|p| p.1).into_iter(), figure.y_log);
+    let mut builder = ChartBuilder::on(&root);
+    builder
+        .caption(&figure.title, (FONT, 24))
+        .margin(18)
+        .x_label_area_size(50)
+        .y_label_area_size(80);
+    match (figure.x_log, figure.y_log) {
+        (false, false) => fill(&root, &mut builder, x0..x1, y0..y1, figure),
+        (false, true) => fill(&root, &mut builder, x0..x1, (y0..y1).log_scale(), figure),
+        (true, false) => fill(&root, &mut builder, (x0..x1).log_scale(), y0..y1, figure),
+        (true, true) => fill(
+            &root,
+            &mut builder,
+            (x0..x1).log_scale(),
+            (y0..y1).log_scale(),
+            figure,
+        ),
+    }
+}
+
+/// A tick label: plain for moderate magnitudes, scientific otherwise.
+fn tick(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 {
+        "0".to_string()
+    } else if (1e-2..=1e5).contains(&a) {
+        let s = format!("{v:.3}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    } else {
+        format!("{v:.0e}")
+    }
+}
+
+fn fill<DB, X, Y>(
+    root: &DrawingArea<DB, Shift>,
+    builder: &mut ChartBuilder<'_, '_, DB>,
+    x: X,
+    y: Y,
+    figure: &Figure,
+) -> Result<(), String>
+where
+    DB: DrawingBackend,
+    X: AsRangedCoord<Value = f64>,
+    Y: AsRangedCoord<Value = f64>,
+    X::CoordDescType: ValueFormatter<f64>,
+    Y::CoordDescType: ValueFormatter<f64>,
+{
+    let mut chart = builder
+        .build_cartesian_2d(x, y)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc(figure.x_label.as_str())
+        .y_desc(figure.y_label.as_str())
+        .label_style((FONT, 16))
+        .axis_desc_style((FONT, 18))
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for series in &figure.series {
+        let points: Vec<(f64, f64)> = series
+            .points
+            .iter()
+            .copied()
+            .filter(|&p| drawable(figure, p))
+            .collect();
+        let color = series.color;
+        let line_style = ShapeStyle::from(color).stroke_width(2);
+        let anchor = match series.mark {
+            Mark::Line | Mark::LineDots => {
+                if series.mark == Mark::LineDots {
+                    chart
+                        .draw_series(points.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                        .map_err(|e| e.to_string())?;
+                }
+                chart
+                    .draw_series(LineSeries::new(points.clone(), line_style))
+                    .map_err(|e| e.to_string())?
+            }
+            Mark::Dots => chart
+                .draw_series(points.iter().map(|&p| Circle::new(p, 2, color.filled())))
+                .map_err(|e| e.to_string())?,
+        };
+        match series.mark {
+            Mark::Dots => anchor
+                .label(series.label.as_str())
+                .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled())),
+            _ => anchor
+                .label(series.label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], line_style)),
+        };
+    }
+    chart
+        .configure_series_labels()
+        .label_font((FONT, 16))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(figure.legend.clone())
+        .draw()
+        .map_err(|e| e.to_string())?;
+    root.present().map_err(|e| e.to_string())
+}
+
+/// The colour of an E1 method.
+fn method_color(method: SlabMethod) -> RGBColor {
+    match method {
+        SlabMethod::MonteCarlo => RGBColor(0, 0, 0),
+        SlabMethod::Hybrid(_) => RGBColor(214, 39, 40),
+        SlabMethod::Dipole => RGBColor(31, 119, 180),
+    }
+}
+
+/// Fig. 5a: R(r) on a log scale against r, one series per method (Monte Carlo as dots,
+/// the others as lines).
+#[must_use]
+pub fn slab_figure(results: &[SlabResult], subtitle: &str) -> Figure {
+    let series = results
+        .iter()
+        .map(|result| Series {
+            label: result.method.label(),
+            points: result
+                .r
+                .iter()
+                .copied()
+                .zip(result.values.iter().copied())
+                .collect(),
+            color: method_color(result.method),
+            mark: if result.method == SlabMethod::MonteCarlo {
+                Mark::Dots
+            } else {
+                Mark::Line
+            },
+        })
+        .collect();
+    Figure {
+        title: format!("Diffuse reflectance R(r), semi-infinite medium ({subtitle})"),
+        x_label: "r (medium length units)".to_string(),
+        y_label: "R(r) per unit area per incident photon".to_string(),
+        x_log: false,
+        y_log: true,
+        series,
+        legend: SeriesLabelPosition::UpperRight,
+    }
+}
+
+/// Fig. 6a: mean scattering events per photon against σs/σa (log-log), one series per
+/// (method, g): Monte Carlo in warm colours, hybrid in cool ones.
+#[must_use]
+pub fn events_figure(rows: &[EventsRow]) -> Figure {
+    let mut keys: Vec<(CostMethod, f32)> = Vec::new();
+    for row in rows {
+        if !keys.contains(&(row.method, row.g)) {
+            keys.push((row.method, row.g));
+        }
+    }
+    const WARM: [RGBColor; 3] = [
+        RGBColor(214, 39, 40),
+        RGBColor(255, 127, 14),
+        RGBColor(140, 86, 75),
+    ];
+    const COOL: [RGBColor; 3] = [
+        RGBColor(31, 119, 180),
+        RGBColor(44, 160, 44),
+        RGBColor(148, 103, 189),
+    ];
+    let (mut warm, mut cool) = (0, 0);
+    let series = keys
+        .iter()
+        .map(|&(method, g)| {
+            let color = match method {
+                CostMethod::MonteCarlo => {
+                    warm += 1;
+                    WARM[(warm - 1) % WARM.len()]
+                }
+                CostMethod::Hybrid => {
+                    cool += 1;
+                    COOL[(cool - 1) % COOL.len()]
+                }
+            };
+            Series {
+                label: format!("{} g = {g}", method.name()),
+                points: rows
+                    .iter()
+                    .filter(|r| r.method == method && r.g == g)
+                    .map(|r| (r.ratio, r.mean_events))
+                    .collect(),
+                color,
+                mark: Mark::LineDots,
+            }
+        })
+        .collect();
+    Figure {
+        title: "Mean scattering events per photon (semi-infinite medium)".to_string(),
+        x_label: "sigma_s / sigma_a".to_string(),
+        y_label: "events per photon".to_string(),
+        x_log: true,
+        y_log: true,
+        series,
+        legend: SeriesLabelPosition::UpperLeft,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn extensions_choose_the_format() {
+        assert_eq!(format_of(Path::new("out/a.png")), Ok(Format::Png));
+        assert_eq!(format_of(Path::new("a.SVG")), Ok(Format::Svg));
+        assert!(format_of(Path::new("a.jpg")).is_err());
+        assert!(format_of(Path::new("a")).is_err());
+    }
+
+    #[test]
+    fn ticks_are_short() {
+        assert_eq!(tick(0.5), "0.5");
+        assert_eq!(tick(10.0), "10");
+        assert_eq!(tick(1e-5), "1e-5");
+    }
+}

@@ -1,0 +1,202 @@
+//! Photons in parallel with results that do not depend on the thread count (SPEC §8).
+//!
+//! The unit of work is the **chunk**: photons `[k·C, min((k+1)·C, N))` for chunk `k`, with
+//! `C =` [`CHUNK_PHOTONS`] a constant. A chunk is tallied sequentially, photon `i` drawing
+//! from its own stream `sss_kernel::rng::stream(seed, i)`, so a chunk's tally depends only
+//! on (seed, k, N). The chunk tallies are then added strictly in chunk order
+//! ([`Merge::merge`] of chunk 0, then 1, …), so the floating-point sums are the same for
+//! any number of threads, and a run can be split across machines along chunk boundaries
+//! ([`chunk_range`]) and merged in the same order to the same bits.
+//!
+//! Finished chunks wait in a small buffer until all chunks before them are merged, so
+//! memory stays bounded for any photon count without changing the merge order.
+
+use std::collections::BTreeMap;
+use std::io::IsTerminal;
+use std::ops::Range;
+use std::sync::{Mutex, PoisonError};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+
+/// Photons per chunk: the unit of work and of reduction. A constant, independent of the
+/// thread count (changing it changes the bits of every result: value-breaking).
+pub const CHUNK_PHOTONS: u64 = 4096;
+
+/// The number of chunks for `photons` photons: ⌈photons / [`CHUNK_PHOTONS`]⌉.
+#[must_use]
+pub fn chunk_count(photons: u64) -> u64 {
+    photons.div_ceil(CHUNK_PHOTONS)
+}
+
+/// The photon indices of chunk `chunk` out of `photons`: `[k·C, min((k+1)·C, N))`, empty
+/// for a chunk past the end.
+#[must_use]
+pub fn chunk_range(photons: u64, chunk: u64) -> Range<u64> {
+    let start = chunk.saturating_mul(CHUNK_PHOTONS).min(photons);
+    let end = start.saturating_add(CHUNK_PHOTONS).min(photons);
+    start..end
+}
+
+/// A tally that can absorb another of the same shape: element-wise sums.
+///
+/// Floating-point addition is not associative, so the order of merges matters for the
+/// bits; [`Runner::run`] always merges chunk 0, 1, 2, … into an empty tally.
+pub trait Merge {
+    /// Adds `other` into `self`.
+    fn merge(&mut self, other: &Self);
+}
+
+/// Why a [`Runner`] could not be made.
+#[derive(Debug)]
+pub struct PoolError(String);
+
+impl std::fmt::Display for PoolError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "could not start the worker threads: {}", self.0)
+    }
+}
+
+impl std::error::Error for PoolError {}
+
+/// Runs chunks on a rayon pool: a local pool of `threads` threads, or rayon's global pool.
+pub struct Runner {
+    pool: Option<rayon::ThreadPool>,
+}
+
+impl Runner {
+    /// A runner on `threads` threads (`None`: rayon's global pool, one thread per core).
+    ///
+    /// # Errors
+    /// [`PoolError`] if the operating system refuses the threads.
+    pub fn new(threads: Option<usize>) -> Result<Self, PoolError> {
+        let pool = match threads {
+            None => None,
+            Some(n) => Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .build()
+                    .map_err(|e| PoolError(e.to_string()))?,
+            ),
+        };
+        Ok(Self { pool })
+    }
+
+    /// Computes `chunk_tally(k)` for every chunk `k` of `photons` photons in parallel and
+    /// merges the results into `empty` in chunk order; `progress` advances by each chunk's
+    /// photon count.
+    ///
+    /// Chunks are handed to the workers in index order (`par_bridge` over `0..chunks`); a
+    /// finished chunk waits in a small buffer until every chunk before it has been merged,
+    /// so memory stays bounded (about one tally per thread) for any photon count. The
+    /// result is bit-identical for any thread count as long as `chunk_tally` depends only
+    /// on `k` (see the module docs).
+    pub fn run<T, F>(&self, photons: u64, progress: &ProgressBar, empty: T, chunk_tally: F) -> T
+    where
+        T: Merge + Send,
+        F: Fn(u64) -> T + Sync,
+    {
+        let chunks = chunk_count(photons);
+        let state = Mutex::new(Ordered {
+            next: 0,
+            pending: BTreeMap::new(),
+            total: empty,
+        });
+        let work = || {
+            (0..chunks).par_bridge().for_each(|k| {
+                let tally = chunk_tally(k);
+                let range = chunk_range(photons, k);
+                progress.inc(range.end - range.start);
+                // A poisoned lock means another worker panicked; its panic propagates
+                // anyway, so keep going with the data.
+                let mut state = state.lock().unwrap_or_else(PoisonError::into_inner);
+                state.pending.insert(k, tally);
+                state.drain();
+            });
+        };
+        match &self.pool {
+            Some(pool) => pool.install(work),
+            None => work(),
+        }
+        let state = state.into_inner().unwrap_or_else(PoisonError::into_inner);
+        debug_assert!(state.pending.is_empty() && state.next == chunks);
+        state.total
+    }
+}
+
+/// The in-order reduction: chunk tallies wait in `pending` until `next` reaches them.
+struct Ordered<T> {
+    next: u64,
+    pending: BTreeMap<u64, T>,
+    total: T,
+}
+
+impl<T: Merge> Ordered<T> {
+    /// Merges every pending tally that is next in chunk order.
+    fn drain(&mut self) {
+        while let Some(tally) = self.pending.remove(&self.next) {
+            self.total.merge(&tally);
+            self.next += 1;
+        }
+    }
+}
+
+/// A progress bar on stderr of `len` steps labelled `label`; hidden with `quiet` or when
+/// stderr is not a terminal (pipes, CI, tests).
+#[must_use]
+pub fn progress_bar(len: u64, label: &str, quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
+    let style = ProgressStyle::with_template(
+        "{msg:>14} [{bar:40}] {human_pos}/{human_len} photons, {elapsed} (eta {eta})",
+    )
+    .unwrap_or_else(|_| ProgressStyle::default_bar())
+    .progress_chars("=> ");
+    bar.set_style(style);
+    bar.set_message(label.to_string());
+    bar
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Default)]
+    struct Sum(Vec<u64>);
+
+    impl Merge for Sum {
+        fn merge(&mut self, other: &Self) {
+            self.0.extend_from_slice(&other.0);
+        }
+    }
+
+    #[test]
+    fn chunks_cover_the_photons_once_in_order() {
+        for photons in [1, 4095, 4096, 4097, 3 * 4096 + 5] {
+            let mut next = 0;
+            for k in 0..chunk_count(photons) {
+                let r = chunk_range(photons, k);
+                assert_eq!(r.start, next);
+                assert!(r.end > r.start);
+                next = r.end;
+            }
+            assert_eq!(next, photons);
+            assert!(chunk_range(photons, chunk_count(photons)).is_empty());
+        }
+    }
+
+    #[test]
+    fn merge_order_is_chunk_order_for_any_pool() {
+        let photons = 300 * CHUNK_PHOTONS + 1;
+        let expected: Vec<u64> = (0..chunk_count(photons)).collect();
+        for threads in [Some(1), Some(2), Some(3), None] {
+            let runner = Runner::new(threads).unwrap();
+            let got = runner.run(photons, &ProgressBar::hidden(), Sum::default(), |k| {
+                Sum(vec![k])
+            });
+            assert_eq!(got.0, expected, "threads {threads:?}");
+        }
+    }
+}
