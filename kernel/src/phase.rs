@@ -353,18 +353,29 @@ pub struct PhaseSample {
 /// See also [`hg_pdf`] (the pdf of a given direction) and [`sample_hg_cos`].
 #[must_use]
 pub fn sample_hg(g: f32, incoming: Vec3, xi1: f32, xi2: f32) -> PhaseSample {
-    let frame = Frame::from_direction_or_z(incoming);
     let s = sample_hg_cos(g, xi1);
-    let phi = core::f32::consts::TAU * clamp_xi(xi2);
-    let (sin_phi, cos_phi) = libm::sincosf(phi);
-    let sin_theta = libm::sqrtf(s.sin2_theta);
-    let direction = (frame.tangent * cos_phi + frame.bitangent * sin_phi) * sin_theta
-        + frame.normal * s.cos_theta;
     PhaseSample {
-        direction,
+        direction: direction_from_cos(&s, incoming, xi2),
         cos_theta: s.cos_theta,
         pdf: hg_eval_from_ends(g, s.one_minus_cos, s.one_plus_cos),
     }
+}
+
+/// The direction of [`sample_hg`] without its pdf, bit for bit: the walks' hot path,
+/// which never needs the density of an exactly sampled phase function.
+#[must_use]
+pub fn scatter_hg(g: f32, incoming: Vec3, xi1: f32, xi2: f32) -> Vec3 {
+    direction_from_cos(&sample_hg_cos(g, xi1), incoming, xi2)
+}
+
+/// ω' = sin θ·(cos φ·t + sin φ·b) + cos θ·n around `incoming`, φ = 2π·`xi2`.
+fn direction_from_cos(s: &HgCosSample, incoming: Vec3, xi2: f32) -> Vec3 {
+    let frame = Frame::from_direction_or_z(incoming);
+    let phi = core::f32::consts::TAU * clamp_xi(xi2);
+    let (sin_phi, cos_phi) = libm::sincosf(phi);
+    let sin_theta = libm::sqrtf(s.sin2_theta);
+    (frame.tangent * cos_phi + frame.bitangent * sin_phi) * sin_theta
+        + frame.normal * s.cos_theta
 }
 
 /// The density per steradian with which [`sample_hg`] draws `outgoing` around `incoming`:

@@ -10,7 +10,7 @@ use crate::fresnel::{fresnel_dielectric, reflect, refract};
 use crate::geometry::Surface;
 use crate::hybrid::{isotropic_source_position, isotropic_weight, IsotropicSource, SwitchRule};
 use crate::medium::Medium;
-use crate::phase::sample_hg;
+use crate::phase::scatter_hg;
 use crate::rng::unit_f32;
 
 /// Traces one path. `on_scatter(rng, point, incoming, weight)` runs at every scattering
@@ -161,7 +161,7 @@ where
 
         previous_event = position;
         let (xi_cos, xi_phi) = (unit_f32(rng), unit_f32(rng));
-        direction = sample_hg(g, direction, xi_cos, xi_phi).direction;
+        direction = scatter_hg(g, direction, xi_cos, xi_phi);
     };
 
     WalkSummary {
