@@ -72,7 +72,7 @@ fn tame(x: f64) -> f64 {
 }
 
 /// A non-negative result rounded to f32, saturating at `f32::MAX` instead of +∞.
-fn to_f32(x: f64) -> f32 {
+pub(crate) fn to_f32(x: f64) -> f32 {
     tame(x).min(f64::from(f32::MAX)) as f32
 }
 
@@ -459,15 +459,18 @@ impl DipolePair {
     /// [`DipolePair::new`].
     #[must_use]
     pub fn cdf(&self, r: f64) -> f64 {
-        self.p_real * source_cdf(self.sigma_tr, self.z_r, r)
-            + self.p_virtual * source_cdf(self.sigma_tr, self.z_v, r)
+        // p_real + p_virtual may round to 1 + 2⁻⁵²: clamp so the mixture stays in [0, 1].
+        (self.p_real * source_cdf(self.sigma_tr, self.z_r, r)
+            + self.p_virtual * source_cdf(self.sigma_tr, self.z_v, r))
+        .min(1.0)
     }
 
     /// The complement `P(R ≥ r)` of [`DipolePair::cdf`], accurate in the tail.
     #[must_use]
     pub fn ccdf(&self, r: f64) -> f64 {
-        self.p_real * source_ccdf(self.sigma_tr, self.z_r, r)
-            + self.p_virtual * source_ccdf(self.sigma_tr, self.z_v, r)
+        (self.p_real * source_ccdf(self.sigma_tr, self.z_r, r)
+            + self.p_virtual * source_ccdf(self.sigma_tr, self.z_v, r))
+        .min(1.0)
     }
 
     /// The pdf per unit area of the sampled surface point, `eval(r) / total()`, computed

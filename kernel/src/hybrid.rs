@@ -70,7 +70,6 @@ pub fn isotropic_weight(weight: f32, reduced_albedo: f32) -> f32 {
 
 /// Where the corrected dipole of an isotropic source sits (SPEC §6).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-#[cfg_attr(feature = "arbitrary", derive(arbitrary::Arbitrary))]
 pub enum SourcePlacement {
     /// The paper's placement (the default): centred on the path's entry point x_e, with
     /// source depth z_ra = ‖p_iso − x_e‖.
@@ -171,5 +170,5 @@ impl IsotropicSource {
 /// See also [`DipolePair::ring`] (exact ring integral) and [`DipolePair::sample_radius`].
 #[must_use]
 pub fn rda(dipole: &Dipole, r: f32, z_ra: f32) -> f32 {
-    dipole.corrected(z_ra).eval(f64::from(r)) as f32
+    crate::dipole::to_f32(dipole.corrected(z_ra).eval(f64::from(r)))
 }

@@ -24,6 +24,8 @@ pub mod dipole;
 pub mod flight;
 pub mod frame;
 pub mod fresnel;
+#[cfg(feature = "arbitrary")]
+mod fuzzing;
 pub mod geometry;
 pub mod hybrid;
 pub mod lambert_w;

@@ -10,7 +10,6 @@ use crate::fresnel;
 
 /// Which diffuse Fresnel reflectance F_dr the dipole uses (SPEC §4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "arbitrary", derive(arbitrary::Arbitrary))]
 pub enum DiffuseFresnel {
     /// The Egan & Hilgeman polynomial fit used by Jensen et al. 2001 (the default, so that
     /// results match the literature; it gives F_dr = 0.0016 at η = 1, not 0).
@@ -180,12 +179,14 @@ impl Medium {
     ///
     /// # Errors
     /// [`MediumError::Invalid`] with [`MediumParameter::CoreDepthFactor`] unless `k` is
-    /// finite and > 0.
+    /// finite and > 0 and the core depth k·ℓ' is a finite, normal f32.
     pub fn with_core_depth_factor(self, k: f32) -> Result<Self, MediumError> {
+        // k·ℓ' itself must be a positive normal f32 (neither overflow nor underflow).
+        let depth = k * self.transport_mfp;
         check(
             MediumParameter::CoreDepthFactor,
             k,
-            k.is_finite() && k > 0.0,
+            k.is_finite() && k > 0.0 && depth.is_finite() && depth >= f32::MIN_POSITIVE,
         )?;
         Ok(Self {
             core_depth_factor: k,
@@ -207,6 +208,8 @@ impl Medium {
         let t_reduced = a + s_reduced; // > 0: a + s > 0 and 1 - g > 0
         let sigma_tr = libm::sqrt(3.0 * a * t_reduced);
         if !((t as f32).is_finite()
+            && (t_reduced as f32).is_finite()
+            && (s_reduced as f32).is_finite()
             && (sigma_tr as f32).is_finite()
             && ((1.0 / t_reduced) as f32).is_finite())
         {

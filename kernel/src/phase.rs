@@ -374,8 +374,7 @@ fn direction_from_cos(s: &HgCosSample, incoming: Vec3, xi2: f32) -> Vec3 {
     let phi = core::f32::consts::TAU * clamp_xi(xi2);
     let (sin_phi, cos_phi) = libm::sincosf(phi);
     let sin_theta = libm::sqrtf(s.sin2_theta);
-    (frame.tangent * cos_phi + frame.bitangent * sin_phi) * sin_theta
-        + frame.normal * s.cos_theta
+    (frame.tangent * cos_phi + frame.bitangent * sin_phi) * sin_theta + frame.normal * s.cos_theta
 }
 
 /// The density per steradian with which [`sample_hg`] draws `outgoing` around `incoming`:

@@ -7,7 +7,6 @@ use super::SurfacePoint;
 /// The plane `normal · x = offset` with unit `normal` pointing out of the medium: the
 /// medium lies on the side where the signed distance `normal · x − offset` is ≤ 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "arbitrary", derive(arbitrary::Arbitrary))]
 pub struct Plane {
     /// Outward unit normal.
     pub normal: Vec3,

@@ -25,7 +25,6 @@ use crate::hybrid::SourcePlacement;
 
 /// Which estimator a walk runs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-#[cfg_attr(feature = "arbitrary", derive(arbitrary::Arbitrary))]
 pub enum Method {
     /// Pure Monte Carlo: the path runs until it leaves, is absorbed or is truncated.
     #[default]
@@ -37,7 +36,6 @@ pub enum Method {
 
 /// How absorption is applied at a scattering event.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-#[cfg_attr(feature = "arbitrary", derive(arbitrary::Arbitrary))]
 pub enum Absorption {
     /// Implicit capture: w ← w·α at each event, with Russian roulette below the threshold
     /// (MCML's scheme; the default).
@@ -50,7 +48,6 @@ pub enum Absorption {
 
 /// The knobs of a walk (SPEC §6, "Path bounds").
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "arbitrary", derive(arbitrary::Arbitrary))]
 pub struct WalkConfig {
     /// Pure Monte Carlo or hybrid.
     pub method: Method,

@@ -6,6 +6,7 @@ use rand_core::Rng;
 
 use super::{Absorption, Ledger, Method, Outcome, PathStart, Tally, WalkConfig, WalkSummary};
 use crate::flight::sample_free_flight;
+use crate::frame::unit_or_z;
 use crate::fresnel::{fresnel_dielectric, reflect, refract};
 use crate::geometry::Surface;
 use crate::hybrid::{isotropic_source_position, isotropic_weight, IsotropicSource, SwitchRule};
@@ -85,13 +86,16 @@ where
                 let outside = if reflects {
                     direction
                 } else {
-                    refract(direction, hit.normal, inv_eta).unwrap_or(direction)
+                    // Refraction out of a dense medium rounds |d| by up to ~1e-6: renormalise
+                    // (no sqrt when it is already unit within 2⁻²¹).
+                    unit_or_z(refract(direction, hit.normal, inv_eta).unwrap_or(direction))
                 };
                 (reflects, outside)
             };
             if reflects {
                 position = hit.point;
-                direction = reflect(direction, hit.normal);
+                // Each reflection rounds |d| by up to ~4e-7; keep it unit across many.
+                direction = unit_or_z(reflect(direction, hit.normal));
                 rule.boundary();
                 reflections += 1;
                 continue;

@@ -1,0 +1,8 @@
+//! Fuzz target `dipole_eval`: the body is `sss_spec_tests::fuzz_bodies::dipole_eval` (see its docs
+//! for the properties); `spec-tests/tests/fuzz_replay.rs` replays
+//! `fuzz/regressions/dipole_eval/` through it on stable.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| sss_spec_tests::fuzz_bodies::dipole_eval(data));

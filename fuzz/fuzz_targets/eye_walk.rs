@@ -1,0 +1,8 @@
+//! Fuzz target `eye_walk`: the body is `sss_spec_tests::fuzz_bodies::eye_walk_target` (see its docs
+//! for the properties); `spec-tests/tests/fuzz_replay.rs` replays
+//! `fuzz/regressions/eye_walk/` through it on stable.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| sss_spec_tests::fuzz_bodies::eye_walk_target(data));

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Runs every fuzz target for a bounded time: fuzz/run.sh [SECONDS_PER_TARGET] (default 20).
+#
+# Needs a nightly toolchain (cargo-fuzz builds with -Zsanitizer); without one it says so
+# and exits 0. Installs cargo-fuzz if it is missing. A crash fails the run: libFuzzer
+# leaves the input in fuzz/artifacts/<target>/; copy it to fuzz/regressions/<target>/ so
+# that spec-tests/tests/fuzz_replay.rs replays it on stable. Prints one summary line per
+# target with its executions.
+set -uo pipefail
+cd "$(dirname "$0")"
+seconds="${1:-20}"
+
+if ! rustup toolchain list 2>/dev/null | grep -q '^nightly'; then
+    echo "skipping fuzzing: no nightly toolchain"
+    exit 0
+fi
+if ! cargo fuzz --version >/dev/null 2>&1; then
+    echo "installing cargo-fuzz"
+    cargo install cargo-fuzz --locked || { echo "fuzzing failed: cannot install cargo-fuzz"; exit 1; }
+fi
+
+targets=$(cargo +nightly fuzz list) || exit 1
+cargo +nightly fuzz build || exit 1
+mkdir -p corpus logs
+status=0
+summary=()
+for t in $targets; do
+    mkdir -p "corpus/$t"
+    # Seed the corpus with the committed regressions (crashes found before).
+    if [ -d "regressions/$t" ]; then
+        cp -n regressions/"$t"/* "corpus/$t/" 2>/dev/null || true
+    fi
+    log="logs/$t.log"
+    cargo +nightly fuzz run "$t" "corpus/$t" -- -max_total_time="$seconds" -print_final_stats=1 >"$log" 2>&1
+    rc=$?
+    execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
+    rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
+    if [ "$rc" -eq 0 ]; then
+        summary+=("fuzz $t: ${execs:-?} executions in ${seconds} s (${rate:-?}/s), no crash")
+    else
+        status=1
+        summary+=("fuzz $t: CRASH after ${execs:-?} executions, see fuzz/$log and fuzz/artifacts/$t/")
+        tail -40 "$log"
+    fi
+done
+printf '%s\n' "${summary[@]}"
+exit "$status"
