@@ -73,8 +73,8 @@ pub enum MediumError {
     },
     /// σa + σs = 0 (both coefficients zero): the medium does not interact with light.
     ZeroExtinction,
-    /// A derived quantity overflowed f32 (σa + σs or σtr is infinite, or ℓ' = 1/σt' is,
-    /// when σt' is below about 3e-39).
+    /// A derived quantity overflowed f32 (σa + σs or σtr is infinite, or ℓ = 1/σt or
+    /// ℓ' = 1/σt' is, when σt or σt' is below about 3e-39).
     Overflow,
 }
 
@@ -93,7 +93,7 @@ impl fmt::Display for MediumError {
             }
             Self::Overflow => f.write_str(
                 "invalid medium: a derived quantity overflows f32, expected sigma_a + sigma_s \
-                 below 1e38 and sigma_a + sigma_s (1 - g) above 3e-39",
+                 below 1e38 and sigma_a + sigma_s (1 - g) and sigma_a + sigma_s above 3e-39",
             ),
         }
     }
@@ -115,6 +115,7 @@ pub struct Medium {
     core_depth_factor: f32,
     // Derived, computed in f64 and rounded once.
     sigma_t: f32,
+    mean_free_path: f32,
     albedo: f32,
     reduced_sigma_s: f32,
     reduced_sigma_t: f32,
@@ -208,6 +209,7 @@ impl Medium {
         let t_reduced = a + s_reduced; // > 0: a + s > 0 and 1 - g > 0
         let sigma_tr = libm::sqrt(3.0 * a * t_reduced);
         if !((t as f32).is_finite()
+            && ((1.0 / t) as f32).is_finite()
             && (t_reduced as f32).is_finite()
             && (s_reduced as f32).is_finite()
             && (sigma_tr as f32).is_finite()
@@ -227,6 +229,7 @@ impl Medium {
             diffuse_fresnel,
             core_depth_factor,
             sigma_t: t as f32,
+            mean_free_path: (1.0 / t) as f32,
             albedo: (s / t) as f32,
             reduced_sigma_s: s_reduced as f32,
             reduced_sigma_t: t_reduced as f32,
@@ -290,8 +293,8 @@ impl Medium {
     }
     /// ℓ = 1 / σt, the mean free path between events [length].
     #[must_use]
-    pub fn mean_free_path(&self) -> f32 {
-        (1.0 / f64::from(self.sigma_t)) as f32
+    pub const fn mean_free_path(&self) -> f32 {
+        self.mean_free_path
     }
     /// ℓ' = 1 / σt', the transport mean free path [length] (Jensen's l_u; **Choice
     /// L_mfp** of SPEC §1: the paper's L_mfp).
