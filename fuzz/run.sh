@@ -9,6 +9,10 @@
 set -uo pipefail
 cd "$(dirname "$0")"
 seconds="${1:-20}"
+# A fixed libFuzzer seed (override with FUZZ_SEED) makes a CI run explore the same inputs
+# every time from the committed regressions, so a pass or a crash repeats; fuzz with other
+# seeds and longer by hand to explore further.
+seed="${FUZZ_SEED:-1}"
 
 if ! rustup toolchain list 2>/dev/null | grep -q '^nightly'; then
     echo "skipping fuzzing: no nightly toolchain"
@@ -31,12 +35,12 @@ for t in $targets; do
         cp -n regressions/"$t"/* "corpus/$t/" 2>/dev/null || true
     fi
     log="logs/$t.log"
-    cargo +nightly fuzz run "$t" "corpus/$t" -- -max_total_time="$seconds" -print_final_stats=1 >"$log" 2>&1
+    cargo +nightly fuzz run "$t" "corpus/$t" -- -max_total_time="$seconds" -seed="$seed" -print_final_stats=1 >"$log" 2>&1
     rc=$?
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
     rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
     if [ "$rc" -eq 0 ]; then
-        summary+=("fuzz $t: ${execs:-?} executions in ${seconds} s (${rate:-?}/s), no crash")
+        summary+=("fuzz $t: ${execs:-?} executions in ${seconds} s (${rate:-?}/s, seed $seed), no crash")
     else
         status=1
         summary+=("fuzz $t: CRASH after ${execs:-?} executions, see fuzz/$log and fuzz/artifacts/$t/")
