@@ -269,7 +269,7 @@ fn eye_walk_radiance_matches_the_photon_walk_by_reciprocity() {
                 &mut (),
                 &mut stream(5, k),
             )
-            .radiance()
+            .radiance(medium.eta())
         })
         .collect();
     let photons: Vec<f64> = (0..1_000_000)
@@ -438,7 +438,7 @@ fn hybrid_eye_walk_matches_the_hybrid_photon_walk_by_reciprocity() {
                     &mut (),
                     &mut stream(22, k),
                 )
-                .radiance()
+                .radiance(medium.eta())
             })
             .collect();
         let photons: Vec<f64> = (0..1_000_000)

@@ -1267,7 +1267,7 @@ pub fn eye_walk_target(data: &[u8]) {
     check_summary(&input, &start, &eye.walk, &tally);
     finite_nonneg("directional", eye.directional);
     finite_nonneg("diffuse", eye.diffuse);
-    finite_nonneg("radiance", eye.radiance());
+    finite_nonneg("radiance", eye.radiance(medium.eta()));
     if input.config.method == Method::MonteCarlo {
         assert_eq!(eye.diffuse, 0.0);
     }

@@ -87,18 +87,23 @@ pub struct EyeSummary {
     /// The walk's events, outcome and ledger.
     pub walk: WalkSummary,
     /// Radiance from next-event estimation at the path's events: all of it for pure
-    /// Monte Carlo, the directional-diffuse part S_dd for the hybrid. Per unit start
-    /// weight times the start weight (the weight already carries F_t(η, ω_o)).
+    /// Monte Carlo, the directional-diffuse part S_dd for the hybrid. It is radiance
+    /// *inside* the medium times the start weight (which carries F_t(η, ω_o)); the
+    /// radiance that leaves is `directional / η²` (the n² law of radiance across an
+    /// interface), which a renderer applies. 1 at η = 1.
     pub directional: f64,
     /// The uniform-diffuse part L_ud from the hand-off (0 unless the hybrid switched).
+    /// Already radiance outside: R_da is an exitance across the surface.
     pub diffuse: f64,
 }
 
 impl EyeSummary {
-    /// `directional + diffuse`.
+    /// The radiance that leaves the medium, `directional / η² + diffuse`, for a walk in
+    /// a medium of relative index `eta`.
     #[must_use]
-    pub fn radiance(&self) -> f64 {
-        self.directional + self.diffuse
+    pub fn radiance(&self, eta: f32) -> f64 {
+        let eta = f64::from(eta);
+        self.directional / (eta * eta) + self.diffuse
     }
 }
 

@@ -415,7 +415,7 @@ fn eye_case<S: Surface>(
         hash_summary(h, &summary.walk);
         h.f64(summary.directional);
         h.f64(summary.diffuse);
-        radiance += summary.radiance();
+        radiance += summary.radiance(medium.eta());
         h.u64(rng.next_u64());
     }
     h.f64(radiance);
