@@ -12,7 +12,9 @@
 //!   line (E1 [`experiment::slab`], E2 [`experiment::events`]);
 //! * [`parallel`]: rayon over fixed chunks of photons, one RNG stream per photon,
 //!   reductions in chunk order, progress bars;
-//! * [`output`]: JSON, CSV and plots (PNG or SVG, with a bundled font).
+//! * [`output`]: JSON, CSV and plots (PNG or SVG, with a bundled font);
+//! * [`shard`]: sharded runs: partial files (a versioned, checksummed format) and
+//!   their bit-identical merge (`sss slab --shard I/N --partial FILE`, `sss merge`).
 //!
 //! ## Determinism
 //! A run's numbers depend on its inputs and its seed only: photon `i` draws from
@@ -25,6 +27,10 @@
 
 pub mod cli;
 pub mod experiment;
+pub mod mesh;
 pub mod output;
 pub mod parallel;
+pub mod render;
+pub mod scene;
+pub mod shard;
 pub mod stats;

@@ -22,6 +22,15 @@ enum Command {
     Slab(cli::slab::SlabArgs),
     /// E2: mean scattering events per photon against sigma_s/sigma_a and g (Fig. 6a).
     Events(cli::events::EventsArgs),
+    /// Merge the partial files of a sharded run (`sss slab --shard I/N --partial FILE`)
+    /// into the output of the unsharded run, bit for bit.
+    Merge(cli::merge::MergeArgs),
+    /// Render a TOML scene by pure MC, hybrid or Jensen to EXR or PNG.
+    Render(cli::render::RenderArgs),
+    /// E3: the profile across a shadow edge on a half-space (Fig. 5b).
+    Shadow(cli::shadow::ShadowArgs),
+    /// E4: transmission through a wedge, and events against thickness (Fig. 5c, 6b).
+    Wedge(cli::wedge::WedgeArgs),
 }
 
 fn main() -> ExitCode {
@@ -29,6 +38,10 @@ fn main() -> ExitCode {
     let result: Result<(), CliError> = match &cli.command {
         Command::Slab(args) => cli::slab::run(args),
         Command::Events(args) => cli::events::run(args),
+        Command::Merge(args) => cli::merge::run(args),
+        Command::Render(args) => cli::render::run(args),
+        Command::Shadow(args) => cli::shadow::run(args),
+        Command::Wedge(args) => cli::wedge::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

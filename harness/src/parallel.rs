@@ -83,27 +83,56 @@ impl Runner {
     }
 
     /// Computes `chunk_tally(k)` for every chunk `k` of `photons` photons in parallel and
-    /// merges the results into `empty` in chunk order; `progress` advances by each chunk's
-    /// photon count.
+    /// merges the results into `empty` in chunk order ([`InOrderFold`]); `progress`
+    /// advances by each chunk's photon count.
     ///
-    /// Chunks are handed to the workers in index order (`par_bridge` over `0..chunks`); a
-    /// finished chunk waits in a small buffer until every chunk before it has been merged,
-    /// so memory stays bounded (about one tally per thread) for any photon count. The
-    /// result is bit-identical for any thread count as long as `chunk_tally` depends only
-    /// on `k` (see the module docs).
+    /// The result is bit-identical for any thread count as long as `chunk_tally` depends
+    /// only on `k` (see the module docs), and equal to the fold of the same chunk tallies
+    /// computed anywhere else (one shard per machine, `sss merge`).
     pub fn run<T, F>(&self, photons: u64, progress: &ProgressBar, empty: T, chunk_tally: F) -> T
     where
         T: Merge + Send,
         F: Fn(u64) -> T + Sync,
     {
-        let chunks = chunk_count(photons);
+        let mut fold = InOrderFold::new(empty);
+        self.run_chunks(
+            photons,
+            0..chunk_count(photons),
+            progress,
+            chunk_tally,
+            |k, tally| fold.push(k, &tally),
+        );
+        fold.finish()
+    }
+
+    /// Computes `chunk_tally(k)` for every chunk `k` in `chunks` in parallel and hands each
+    /// tally to `sink` strictly in index order (`chunks.start`, then the next, …), under a
+    /// lock; `progress` advances by each chunk's photon count (`photons` is the run's
+    /// total, for [`chunk_range`]).
+    ///
+    /// Chunks are handed to the workers in index order (`par_bridge`); a finished chunk
+    /// waits in a small buffer until every chunk before it has reached the sink, so memory
+    /// stays bounded (about one tally per thread) for any photon count.
+    pub fn run_chunks<T, F, S>(
+        &self,
+        photons: u64,
+        chunks: Range<u64>,
+        progress: &ProgressBar,
+        chunk_tally: F,
+        sink: S,
+    ) where
+        T: Send,
+        F: Fn(u64) -> T + Sync,
+        S: FnMut(u64, T) + Send,
+    {
+        let end = chunks.end.max(chunks.start);
         let state = Mutex::new(Ordered {
-            next: 0,
+            next: chunks.start,
             pending: BTreeMap::new(),
-            total: empty,
+            sink,
         });
         let work = || {
-            (0..chunks).par_bridge().for_each(|k| {
+            chunks.par_bridge().for_each(|k| {
                 let tally = chunk_tally(k);
                 let range = chunk_range(photons, k);
                 progress.inc(range.end - range.start);
@@ -119,23 +148,61 @@ impl Runner {
             None => work(),
         }
         let state = state.into_inner().unwrap_or_else(PoisonError::into_inner);
-        debug_assert!(state.pending.is_empty() && state.next == chunks);
-        state.total
+        debug_assert!(state.pending.is_empty() && state.next == end);
     }
 }
 
-/// The in-order reduction: chunk tallies wait in `pending` until `next` reaches them.
-struct Ordered<T> {
-    next: u64,
-    pending: BTreeMap<u64, T>,
+/// The reduction rule of every run, in one place: start from an empty tally and merge the
+/// chunk tallies into it in increasing chunk index. [`Runner::run`] folds with it as the
+/// chunks finish, and `sss merge` folds the chunk tallies read from partial files with it,
+/// so both give the same bits.
+pub struct InOrderFold<T> {
     total: T,
+    next: u64,
 }
 
-impl<T: Merge> Ordered<T> {
-    /// Merges every pending tally that is next in chunk order.
+impl<T: Merge> InOrderFold<T> {
+    /// A fold starting from `empty`.
+    pub const fn new(empty: T) -> Self {
+        Self {
+            total: empty,
+            next: 0,
+        }
+    }
+
+    /// Merges the tally of chunk `chunk` into the total.
+    ///
+    /// # Panics
+    /// If `chunk` is below a chunk already pushed (chunks may be skipped, as a merge of an
+    /// incomplete set does, but never reordered).
+    pub fn push(&mut self, chunk: u64, tally: &T) {
+        assert!(
+            chunk >= self.next,
+            "chunk {chunk} folded after chunk {}",
+            self.next.saturating_sub(1)
+        );
+        self.total.merge(tally);
+        self.next = chunk + 1;
+    }
+
+    /// The total.
+    pub fn finish(self) -> T {
+        self.total
+    }
+}
+
+/// The in-order hand-off: chunk tallies wait in `pending` until `next` reaches them.
+struct Ordered<T, S> {
+    next: u64,
+    pending: BTreeMap<u64, T>,
+    sink: S,
+}
+
+impl<T, S: FnMut(u64, T)> Ordered<T, S> {
+    /// Hands every pending tally that is next in chunk order to the sink.
     fn drain(&mut self) {
         while let Some(tally) = self.pending.remove(&self.next) {
-            self.total.merge(&tally);
+            (self.sink)(self.next, tally);
             self.next += 1;
         }
     }
@@ -197,6 +264,35 @@ mod tests {
                 Sum(vec![k])
             });
             assert_eq!(got.0, expected, "threads {threads:?}");
+        }
+    }
+
+    #[test]
+    fn a_sub_range_reaches_the_sink_in_order() {
+        let photons = 40 * CHUNK_PHOTONS;
+        for threads in [Some(1), Some(2), None] {
+            let runner = Runner::new(threads).unwrap();
+            let mut seen = Vec::new();
+            runner.run_chunks(
+                photons,
+                3..29,
+                &ProgressBar::hidden(),
+                |k| k * 10,
+                |k, t| {
+                    seen.push((k, t));
+                },
+            );
+            let expected: Vec<(u64, u64)> = (3..29).map(|k| (k, k * 10)).collect();
+            assert_eq!(seen, expected, "threads {threads:?}");
+            let mut none = 0;
+            runner.run_chunks(
+                photons,
+                5..5,
+                &ProgressBar::hidden(),
+                |k| k,
+                |_, _| none += 1,
+            );
+            assert_eq!(none, 0);
         }
     }
 }

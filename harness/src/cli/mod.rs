@@ -7,7 +7,11 @@
 //! is checked here or by `sss_kernel::Medium::new`.
 
 pub mod events;
+pub mod merge;
+pub mod render;
+pub mod shadow;
 pub mod slab;
+pub mod wedge;
 
 use std::fmt;
 

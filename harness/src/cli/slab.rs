@@ -4,7 +4,7 @@
 //! estimators and their conventions.
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use sss_kernel::hybrid::SourcePlacement;
@@ -17,6 +17,8 @@ use crate::output::csv::write_slab_csv;
 use crate::output::json::SlabJson;
 use crate::output::plot;
 use crate::parallel::{progress_bar, Runner};
+use crate::shard::slab::write_partial;
+use crate::shard::ShardSpec;
 
 /// The most rings `--bins` accepts (the paper placement costs about two exponentials per
 /// ring per photon).
@@ -110,6 +112,14 @@ pub struct SlabArgs {
     /// Most scattering events per path; longer paths end truncated (and are counted).
     #[arg(long, default_value_t = 100_000, allow_negative_numbers = true)]
     pub max_events: u32,
+    /// Run only shard I of N (0-based, 0 <= I < N: contiguous chunks of 4096 photons) and
+    /// write it to --partial; `sss merge` combines the N partials into this run's output.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Write the (shard's) partial result to this file instead of printing results (with
+    /// --partial alone: the whole run as shard 0/1).
+    #[arg(long, value_name = "FILE")]
+    pub partial: Option<PathBuf>,
 }
 
 /// A validated `sss slab` invocation.
@@ -217,6 +227,35 @@ pub fn run_plan(
         .collect())
 }
 
+impl SlabArgs {
+    /// `--shard I/N --partial FILE`, validated: `None` for an unsharded run.
+    ///
+    /// # Errors
+    /// [`CliError::Input`]: a bad `I/N`, `--shard` without `--partial`, or `--partial`
+    /// with an output option (those belong to `sss merge`).
+    pub fn shard_plan(&self) -> Result<Option<(ShardSpec, PathBuf)>, CliError> {
+        let shard = self
+            .shard
+            .as_deref()
+            .map(str::parse::<ShardSpec>)
+            .transpose()
+            .map_err(CliError::Input)?;
+        match (&self.partial, shard) {
+            (None, None) => Ok(None),
+            (None, Some(s)) => Err(CliError::Input(format!(
+                "invalid shard = {s} without --partial: expected --partial FILE to write the shard's result to"
+            ))),
+            (Some(path), _) if self.json || self.csv.is_some() || self.plot.is_some() => {
+                Err(CliError::Input(format!(
+                    "invalid --partial {} with --json, --csv or --plot: expected those on sss merge, which prints the merged result",
+                    path.display()
+                )))
+            }
+            (Some(path), s) => Ok(Some((s.unwrap_or(ShardSpec::WHOLE), path.clone()))),
+        }
+    }
+}
+
 /// `sss slab`.
 ///
 /// # Errors
@@ -224,10 +263,56 @@ pub fn run_plan(
 /// output cannot be written.
 pub fn run(args: &SlabArgs) -> Result<(), CliError> {
     let plan = args.plan()?;
+    if let Some((shard, path)) = args.shard_plan()? {
+        let runner = Runner::new(args.threads).map_err(|e| CliError::Failure(e.to_string()))?;
+        let (header, trailer) = write_partial(
+            &plan.config,
+            &plan.methods,
+            shard,
+            &path,
+            &runner,
+            args.quiet,
+        )?;
+        println!(
+            "wrote {}: shard {} of run {}, chunks {}..{} of {}, {} of {} photons, {:.2} s",
+            path.display(),
+            header.shard,
+            header.run_hash,
+            header.chunks.start,
+            header.chunks.end,
+            header.chunks.total,
+            header.units.shard,
+            header.units.total,
+            trailer.seconds.iter().sum::<f64>()
+        );
+        return Ok(());
+    }
     let results = run_plan(&plan, args.threads, args.quiet)?;
+    write_outputs(
+        &plan,
+        &results,
+        args.json,
+        args.csv.as_deref(),
+        args.plot.as_deref(),
+    )
+}
+
+/// Prints `results` (a table, or with `json` the JSON: one object, or an array when the
+/// plan has several methods) and writes the CSV and plot if asked: the output of
+/// `sss slab`, and of `sss merge` of its partials.
+///
+/// # Errors
+/// [`CliError::Failure`] if an output cannot be written.
+pub fn write_outputs(
+    plan: &SlabPlan,
+    results: &[SlabResult],
+    json: bool,
+    csv: Option<&Path>,
+    plot: Option<&Path>,
+) -> Result<(), CliError> {
     let medium = &plan.config.medium;
-    if args.json {
-        let text = if args.method == MethodArg::All {
+    if json {
+        let text = if plan.methods.len() > 1 {
             let views: Vec<SlabJson<'_>> =
                 results.iter().map(|r| SlabJson::new(r, medium)).collect();
             serde_json::to_string(&views)
@@ -237,13 +322,13 @@ pub fn run(args: &SlabArgs) -> Result<(), CliError> {
         .map_err(|e| CliError::Failure(format!("cannot format the JSON: {e}")))?;
         println!("{text}");
     } else {
-        print!("{}", table(&plan, &results));
+        print!("{}", table(plan, results));
     }
-    if let Some(path) = &args.csv {
-        write_slab_csv(path, &results).map_err(CliError::Failure)?;
+    if let Some(path) = csv {
+        write_slab_csv(path, results).map_err(CliError::Failure)?;
     }
-    if let Some(path) = &args.plot {
-        let figure = plot::slab_figure(&results, &medium_summary(medium));
+    if let Some(path) = plot {
+        let figure = plot::slab_figure(results, &medium_summary(medium));
         plot::save(path, &figure).map_err(CliError::Failure)?;
     }
     Ok(())

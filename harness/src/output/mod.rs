@@ -1,6 +1,11 @@
-//! Writing results: JSON ([`json`]), CSV ([`csv`]) and plots ([`plot`]).
+//! Writing results: JSON ([`json`]), CSV ([`csv`]) and plots ([`plot`]); images: EXR
+//! ([`exr`]), tone-mapped and false-colour PNG ([`image`]), comparisons against a
+//! reference ([`compare`]).
 
+pub mod compare;
 pub mod csv;
+pub mod exr;
+pub mod image;
 pub mod json;
 pub mod plot;
 

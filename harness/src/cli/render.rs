@@ -1,0 +1,354 @@
+//! `sss render SCENE.toml --method mc|hybrid|jensen --spp N --out FILE`: renders a TOML
+//! scene ([`crate::scene`]) to a linear EXR or a tone-mapped PNG, optionally against a
+//! reference EXR (RMSE and relative RMSE on the lit pixels, a side-by-side PNG), with the
+//! per-pixel diagnostics k_ud and mean events.
+//!
+//! Options override the scene's `[render]` table. Ctrl-C or `--time-budget SECONDS`
+//! stops after the current pass (of [`PASS_SPP`] samples per pixel) and writes the mean
+//! over the passes done; the EXR header and the report say how many samples per pixel the
+//! image holds.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use clap::{Args, ValueEnum};
+use serde::Serialize;
+
+use super::{check_threads, CliError};
+use crate::output::compare::{compare, write_comparison_png, Comparison};
+use crate::output::exr::{read_exr, write_exr};
+use crate::output::image::{auto_exposure, write_png, write_scalar_png, RgbImage};
+use crate::render::film::Component;
+use crate::render::{progress_bar, render, Pool, Stop, PASS_SPP};
+use crate::scene::{load_scene, method_from_names};
+
+/// `--method`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum RenderMethodArg {
+    /// Pure Monte Carlo.
+    Mc,
+    /// The hybrid method (placement from --placement).
+    Hybrid,
+    /// Jensen et al. 2001, S⁽¹⁾ connected per sample point (SPEC §5).
+    Jensen,
+    /// Jensen with S⁽¹⁾'s light taken at the entry point.
+    JensenAtEntry,
+}
+
+/// `--placement`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PlacementArg {
+    /// The paper's: centred on the entry point.
+    Paper,
+    /// Centred on the surface point nearest the source.
+    Nearest,
+}
+
+/// Options of `sss render`.
+#[derive(Clone, Debug, Args)]
+pub struct RenderArgs {
+    /// The scene file (TOML).
+    pub scene: PathBuf,
+    /// The output image: .exr (linear f32) or .png (tone-mapped sRGB).
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// The subsurface method (default: the scene's, else hybrid).
+    #[arg(long, value_enum)]
+    pub method: Option<RenderMethodArg>,
+    /// The hybrid's source placement (default: the scene's, else paper).
+    #[arg(long, value_enum)]
+    pub placement: Option<PlacementArg>,
+    /// Samples per pixel (default: the scene's, else 16).
+    #[arg(long, allow_negative_numbers = true)]
+    pub spp: Option<u32>,
+    /// Seed (default: the scene's, else 1).
+    #[arg(long, allow_negative_numbers = true)]
+    pub seed: Option<u64>,
+    /// Most scattering events per eye path (default: the scene's, else 100000).
+    #[arg(long, allow_negative_numbers = true)]
+    pub max_events: Option<u32>,
+    /// Worker threads (default: one per core). The image does not depend on it.
+    #[arg(long, allow_negative_numbers = true)]
+    pub threads: Option<usize>,
+    /// Stop after the pass during which this many seconds have passed.
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    pub time_budget: Option<f64>,
+    /// A reference EXR (a converged pure-MC render): report the errors and write
+    /// FILE-compare.png beside the output.
+    #[arg(long, value_name = "REF.exr")]
+    pub reference: Option<PathBuf>,
+    /// Also write FILE-kud.png, FILE-events.png and the directional and diffuse parts as
+    /// FILE-directional.exr and FILE-diffuse.exr.
+    #[arg(long)]
+    pub diagnostics: bool,
+    /// PNG exposure (default: the 99th percentile of the luminance maps to 1).
+    #[arg(long, allow_negative_numbers = true)]
+    pub exposure: Option<f32>,
+    /// Print the report as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// The report of a render.
+#[derive(Clone, Debug, Serialize)]
+pub struct RenderReport {
+    /// The scene's name.
+    pub scene: String,
+    /// The method's label.
+    pub method: String,
+    /// The seed.
+    pub seed: u64,
+    /// Samples per pixel requested.
+    pub spp_requested: u32,
+    /// Samples per pixel in the image.
+    pub spp: u32,
+    /// Whether the render stopped early.
+    pub stopped: bool,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// Resolution.
+    pub resolution: (u32, u32),
+    /// Mean pixel value per channel.
+    pub mean: [f64; 3],
+    /// Fraction of eye paths that switched.
+    pub k_ud: f64,
+    /// Mean scattering events per eye path.
+    pub mean_events: f64,
+    /// Eye paths truncated at the event bound.
+    pub truncated: u64,
+    /// Against the reference, if one was given.
+    pub comparison: Option<Comparison>,
+}
+
+/// `FILE-suffix.ext` beside `path` (`FILE.exr` → `FILE-kud.png`).
+fn sibling(path: &Path, suffix: &str, ext: &str) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("render");
+    path.with_file_name(format!("{stem}-{suffix}.{ext}"))
+}
+
+/// The output format of `--out`.
+fn out_format(path: &Path) -> Result<bool, CliError> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("exr") => Ok(true),
+        Some("png") => Ok(false),
+        _ => Err(CliError::Input(format!(
+            "invalid out = {}: expected a file name ending in .exr or .png",
+            path.display()
+        ))),
+    }
+}
+
+/// `sss render`.
+///
+/// # Errors
+/// [`CliError::Input`] for a bad scene or option (before any work),
+/// [`CliError::Failure`] if an output cannot be written.
+pub fn run(args: &RenderArgs) -> Result<(), CliError> {
+    let exr = out_format(&args.out)?;
+    check_threads(args.threads)?;
+    if let Some(t) = args.time_budget {
+        if !(t.is_finite() && t >= 0.0) {
+            return Err(CliError::Input(format!(
+                "invalid time-budget = {t}: expected a number of seconds >= 0"
+            )));
+        }
+    }
+    if let Some(e) = args.exposure {
+        if !(e.is_finite() && e > 0.0) {
+            return Err(CliError::Input(format!(
+                "invalid exposure = {e}: expected a finite number > 0"
+            )));
+        }
+    }
+    let mut scene = load_scene(&args.scene).map_err(CliError::Input)?;
+    if args.method.is_some() || args.placement.is_some() {
+        let current = scene.settings.method;
+        let method = match args.method {
+            Some(RenderMethodArg::Mc) => "mc",
+            Some(RenderMethodArg::Hybrid) => "hybrid",
+            Some(RenderMethodArg::Jensen) => "jensen",
+            Some(RenderMethodArg::JensenAtEntry) => "jensen-at-entry",
+            None => match current {
+                crate::render::RenderMethod::MonteCarlo => "mc",
+                crate::render::RenderMethod::Hybrid(_) => "hybrid",
+                crate::render::RenderMethod::Jensen(crate::render::SingleScatter::Connected) => {
+                    "jensen"
+                }
+                crate::render::RenderMethod::Jensen(_) => "jensen-at-entry",
+            },
+        };
+        let placement = match (args.placement, current) {
+            (Some(PlacementArg::Nearest), _) => "nearest",
+            (Some(PlacementArg::Paper), _) => "paper",
+            (None, crate::render::RenderMethod::Hybrid(p)) => p.name(),
+            (None, _) => "paper",
+        };
+        scene.settings.method = method_from_names(method, placement).map_err(CliError::Input)?;
+    }
+    if let Some(spp) = args.spp {
+        super::at_least_one("spp", u64::from(spp))?;
+        scene.settings.spp = spp;
+    }
+    if let Some(seed) = args.seed {
+        scene.settings.seed = seed;
+    }
+    if let Some(m) = args.max_events {
+        super::at_least_one("max-events", u64::from(m))?;
+        scene.settings.max_events = m;
+    }
+    let reference = match &args.reference {
+        Some(path) => {
+            let (image, _) = read_exr(path).map_err(CliError::Input)?;
+            if (image.width, image.height) != (scene.camera.width, scene.camera.height) {
+                return Err(CliError::Input(format!(
+                    "invalid reference {}: it is {}x{}, expected the scene's {}x{}",
+                    path.display(),
+                    image.width,
+                    image.height,
+                    scene.camera.width,
+                    scene.camera.height
+                )));
+            }
+            Some(image)
+        }
+        None => None,
+    };
+
+    let flag = Arc::new(AtomicBool::new(false));
+    {
+        let flag = Arc::clone(&flag);
+        // A second handler cannot be installed (tests call `run` more than once); the
+        // first one keeps working, so the error is ignored.
+        let _ = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed));
+    }
+    let stop = Stop::new(Some(flag), args.time_budget);
+    let pool = Pool::new(args.threads).map_err(CliError::Failure)?;
+    let bar = progress_bar(
+        scene.camera.pixels() * u64::from(scene.settings.spp),
+        &scene.settings.method.label(),
+        args.quiet,
+    );
+    let rendered = render(&scene, &pool, &bar, &stop);
+    bar.finish_and_clear();
+    let film = &rendered.film;
+    let image = RgbImage::new(film.width, film.height, film.image());
+    let spp = film.samples_per_pixel();
+    if rendered.stopped {
+        eprintln!(
+            "stopped after {} of {} passes: the image has {spp} of {} samples per pixel",
+            film.passes.len(),
+            crate::render::film::pass_count(scene.settings.spp),
+            scene.settings.spp
+        );
+    }
+    let attrs = vec![
+        ("sss.scene".to_string(), scene.name.clone()),
+        ("sss.method".to_string(), scene.settings.method.label()),
+        ("sss.seed".to_string(), scene.settings.seed.to_string()),
+        ("sss.spp".to_string(), spp.to_string()),
+        (
+            "sss.spp_requested".to_string(),
+            scene.settings.spp.to_string(),
+        ),
+        ("sss.pass_spp".to_string(), PASS_SPP.to_string()),
+        (
+            "sss.seconds".to_string(),
+            format!("{:.3}", rendered.seconds),
+        ),
+    ];
+    let exposure = args
+        .exposure
+        .unwrap_or_else(|| auto_exposure(reference.as_ref().unwrap_or(&image)));
+    if exr {
+        write_exr(&args.out, &image, &attrs).map_err(CliError::Failure)?;
+    } else {
+        write_png(&args.out, &image, exposure).map_err(CliError::Failure)?;
+    }
+    if args.diagnostics {
+        let (w, h) = (film.width, film.height);
+        let k: Vec<f64> = film.pixels.iter().map(|p| p.k_ud()).collect();
+        write_scalar_png(&sibling(&args.out, "kud", "png"), w, h, &k, 1.0)
+            .map_err(CliError::Failure)?;
+        let events: Vec<f64> = film.pixels.iter().map(|p| p.mean_events()).collect();
+        let max = events.iter().copied().fold(0.0, f64::max);
+        write_scalar_png(&sibling(&args.out, "events", "png"), w, h, &events, max)
+            .map_err(CliError::Failure)?;
+        for (name, which) in [
+            ("directional", Component::Directional),
+            ("diffuse", Component::Diffuse),
+        ] {
+            let part = RgbImage::new(w, h, film.component(which));
+            write_exr(&sibling(&args.out, name, "exr"), &part, &attrs)
+                .map_err(CliError::Failure)?;
+        }
+    }
+    let comparison = match &reference {
+        Some(r) => {
+            write_comparison_png(&sibling(&args.out, "compare", "png"), &image, r)
+                .map_err(CliError::Failure)?;
+            Some(compare(&image, r).map_err(CliError::Input)?)
+        }
+        None => None,
+    };
+    let totals = film.totals();
+    let n = image.pixels.len().max(1) as f64;
+    let mean = [0, 1, 2].map(|c| image.pixels.iter().map(|p| f64::from(p[c])).sum::<f64>() / n);
+    let report = RenderReport {
+        scene: scene.name.clone(),
+        method: scene.settings.method.label(),
+        seed: scene.settings.seed,
+        spp_requested: scene.settings.spp,
+        spp,
+        stopped: rendered.stopped,
+        seconds: rendered.seconds,
+        resolution: (film.width, film.height),
+        mean,
+        k_ud: totals.k_ud(),
+        mean_events: totals.mean_events(),
+        truncated: totals.truncated,
+        comparison,
+    };
+    if args.json {
+        let text = serde_json::to_string(&report)
+            .map_err(|e| CliError::Failure(format!("cannot format the JSON: {e}")))?;
+        println!("{text}");
+    } else {
+        println!(
+            "{} by {}: {}x{}, {} spp{}, seed {}, {:.2} s; mean pixel ({:.4e}, {:.4e}, {:.4e}), k_ud {:.3}, {:.2} events per path, {} truncated -> {}",
+            report.scene,
+            report.method,
+            film.width,
+            film.height,
+            spp,
+            if rendered.stopped { format!(" (of {})", scene.settings.spp) } else { String::new() },
+            report.seed,
+            report.seconds,
+            mean[0],
+            mean[1],
+            mean[2],
+            report.k_ud,
+            report.mean_events,
+            report.truncated,
+            args.out.display()
+        );
+        if let Some(c) = &report.comparison {
+            println!(
+                "against the reference, {} lit pixels: RMSE {:.4e}, relative RMSE {:.4}, mean relative error {:.4}, bias {:+.4}",
+                c.lit_pixels, c.rmse, c.relative_rmse, c.mean_relative_error, c.bias
+            );
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,1331 @@
+//! A bounding-volume hierarchy over the triangles of a closed mesh, with the four queries the
+//! walks and the renderer need: closest hit, any hit (occlusion), the exact
+//! ball-versus-triangles test (SPEC §6's core switch) and the closest surface point (the
+//! `nearest` source placement).
+//!
+//! ## Why our own BVH, not a crate
+//! * `obvhs` 0.4 (glam `>=0.33, <0.35`, so glam 0.34 works) builds excellent trees (PLOC,
+//!   reinsertion, CWBVH) but its fast traversal is ray-only: a ball or closest-point query
+//!   would need our own traversal of its compressed 8-wide nodes anyway, it leans on
+//!   `Vec3A` SIMD that the workspace's `scalar-math` glam turns off, it enables glam's
+//!   `std`/`bytemuck` features for the whole workspace (the kernel is `no_std`), and its
+//!   triangle test is not watertight.
+//! * `bvh` 0.13 (nalgebra-based) is several times slower and ray-only too.
+//!
+//! A BVH is a few hundred lines, and owning it gives what the walks need: the watertight
+//! ray–triangle test of Woop, Benthin and Wald (JCGT 2013), so that a segment from inside a
+//! closed mesh can never slip out through an edge or a vertex; exit-only culling (below);
+//! exact ball and closest-point queries with the same pruning; a deterministic, sequential
+//! build; and no `unsafe`.
+//!
+//! ## Layout
+//! Binned SAH build of a binary tree (32 bins on each axis, 16 or 8 for small nodes; leaves
+//! of at most [`MAX_LEAF`] triangles; object-median splits beyond depth 48), built into
+//! 32-byte binary nodes held in 64-byte sibling pairs, then collapsed into 4-wide nodes
+//! (each takes its binary children and opens the largest interior one until it has four).
+//! A 4-wide node keeps its children's boxes in SoA order, so that one pass of four-lane
+//! arithmetic, which the compiler vectorises (SSE2 `minps`/`maxps` on x86_64), tests all
+//! four; 128 bytes, two cache lines. Against the binary tree this made the incoherent
+//! closest-hit rays about 1.5× and the camera and short rays about 1.6× faster on the
+//! 69,666-triangle bunny. Triangles are copied in leaf order (nine floats each), with their
+//! unit normals and original indices alongside. Traversal is ordered (children pushed by
+//! decreasing entry distance, popped entries beyond the current best skipped); a fixed
+//! 64-entry stack, and a query that would overflow it (a pathologically deep tree, never
+//! seen on real meshes) falls back to the linear scan, so answers stay exact. The slab test
+//! is Ize's robust one (the far distance grown by 2γ₃).
+//!
+//! ## Exits, self-intersection and t = 0
+//! The kernel's [`Surface::intersect`] asks for the first point where a segment from inside
+//! *leaves* the medium. Since the mesh is closed and wound outward, that is the nearest
+//! crossing of a triangle whose outward normal faces along the segment
+//! (`n · d > 0`); crossings of triangles facing the other way are entries and are culled
+//! ([`Facing::Exit`]). This is also what makes self-intersection a non-issue: a segment that
+//! starts on a triangle and heads into the medium has `n · d < 0` for that triangle, so it
+//! can never report its own starting point, whatever the rounding of the start. A segment
+//! that starts on the surface (or, by rounding, a hair outside) and heads out reports t = 0,
+//! as the kernel's contract says: exits are accepted down to t = −ε with
+//! ε = [`EXIT_TOLERANCE`] × the bounding-box diagonal, and t is clamped to 0. The hit point
+//! is the barycentric point on the triangle (so the next segment starts on the surface, as
+//! the analytic shapes snap theirs onto the plane) and the normal is the face's outward
+//! geometric normal.
+
+// The four-lane loops index several arrays in lockstep (that is what vectorises).
+#![allow(clippy::needless_range_loop)]
+
+use sss_kernel::geometry::{Surface, SurfacePoint};
+use sss_kernel::Vec3;
+
+use super::{Aabb, Mesh};
+
+/// Largest number of triangles in a leaf.
+pub const MAX_LEAF: usize = 4;
+/// Number of SAH bins on each axis (fewer for small nodes: [`bins_for`]).
+const BINS: usize = 32;
+/// Depth beyond which the build splits at the object median (so depth ≤ 48 + 32).
+const SAH_MAX_DEPTH: usize = 48;
+/// Traversal stack entries. A query whose stack would overflow (a pathologically deep tree:
+/// never seen on real meshes) falls back to the linear scan, so answers stay exact.
+const STACK: usize = 64;
+/// Exits are accepted down to t = −`EXIT_TOLERANCE` × diagonal (see the module docs).
+pub const EXIT_TOLERANCE: f32 = 1e-6;
+/// Ize's robust slab test ("Robust BVH Ray Traversal", JCGT 2013): the far distance grown
+/// by 2γ₃ (γₙ = nε/(1 − nε), ε = 2⁻²⁴) of the magnitudes involved.
+const ROBUST_MARGIN: f32 = 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
+
+/// Which crossings a ray query reports, by the side of the triangle the ray comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Facing {
+    /// Every crossing.
+    Both,
+    /// Crossings from inside to outside (`normal · direction > 0`): the exits of a segment
+    /// that runs inside the medium.
+    Exit,
+    /// Crossings from outside to inside (`normal · direction < 0`): where a ray from the
+    /// camera or a light enters the medium.
+    Entry,
+}
+
+/// A ray–triangle hit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    /// The ray parameter (`origin + t·direction`).
+    pub t: f32,
+    /// The triangle's index in the mesh.
+    pub triangle: u32,
+    /// Barycentric weights of the triangle's three corners (summing to 1).
+    pub barycentric: [f32; 3],
+    /// The hit point, interpolated from the corners (on the triangle up to rounding).
+    pub point: Vec3,
+    /// The triangle's unit outward normal.
+    pub normal: Vec3,
+}
+
+/// The surface point nearest to a query point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClosestPoint {
+    /// The nearest point on the surface.
+    pub point: Vec3,
+    /// The unit outward normal of the triangle it lies on.
+    pub normal: Vec3,
+    /// The Euclidean distance from the query point.
+    pub distance: f32,
+    /// The triangle's index in the mesh.
+    pub triangle: u32,
+}
+
+/// A node: its box, and either its children (`count == 0`: `first` names the sibling pair)
+/// or its triangles (`count` of them, from `first` in leaf order). 32 bytes.
+#[derive(Clone, Copy, Debug)]
+#[repr(C)]
+struct Node {
+    min: [f32; 3],
+    first: u32,
+    max: [f32; 3],
+    count: u32,
+}
+
+/// Two sibling nodes in one 64-byte line.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
+struct Pair([Node; 2]);
+
+const EMPTY_NODE: Node = Node {
+    min: [f32::INFINITY; 3],
+    first: 0,
+    max: [f32::NEG_INFINITY; 3],
+    count: 0,
+};
+
+/// A 4-wide node: the boxes of up to four children in SoA order (so that one pass of
+/// four-lane arithmetic tests them all), and for each child either a node index
+/// (`count == 0`), a run of `count` triangles from `child` in leaf order, or nothing
+/// (`count == EMPTY`). 128 bytes, two cache lines.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
+struct Node4 {
+    min_x: [f32; 4],
+    min_y: [f32; 4],
+    min_z: [f32; 4],
+    max_x: [f32; 4],
+    max_y: [f32; 4],
+    max_z: [f32; 4],
+    child: [u32; 4],
+    count: [u32; 4],
+}
+
+/// `Node4::count` of an unused lane.
+const EMPTY: u32 = u32::MAX;
+
+const EMPTY_NODE4: Node4 = Node4 {
+    min_x: [0.0; 4],
+    min_y: [0.0; 4],
+    min_z: [0.0; 4],
+    max_x: [0.0; 4],
+    max_y: [0.0; 4],
+    max_z: [0.0; 4],
+    child: [0; 4],
+    count: [EMPTY; 4],
+};
+
+/// The BVH. Built once from a mesh; queries take `&self` and are thread-safe.
+#[derive(Clone, Debug)]
+pub struct Bvh {
+    /// 4-wide nodes; the root is node 0.
+    nodes: Vec<Node4>,
+    /// Triangle corners in leaf order: a.xyz, b.xyz, c.xyz.
+    tris: Vec<[f32; 9]>,
+    /// Unit outward normals in leaf order.
+    normals: Vec<Vec3>,
+    /// Mesh index of each leaf-order triangle.
+    ids: Vec<u32>,
+    bounds: Aabb,
+    /// Depth of the binary tree the 4-wide one was collapsed from.
+    depth: usize,
+}
+
+/// A traversal stack entry: a node (`count == 0`) or a leaf's triangles, with the entry
+/// distance (ray parameter, or squared distance for point queries) used to skip it.
+#[derive(Clone, Copy)]
+struct Entry {
+    key: f32,
+    index: u32,
+    count: u32,
+}
+
+const NO_ENTRY: Entry = Entry {
+    key: 0.0,
+    index: 0,
+    count: 0,
+};
+
+/// Per-ray constants.
+struct RayData {
+    o: [f32; 3],
+    inv: [f32; 3],
+    /// Shear constants of the watertight test (for the axis `kz` of the largest |d|).
+    sx: f32,
+    sy: f32,
+    sz: f32,
+}
+
+impl RayData {
+    fn new(o: Vec3, d: Vec3, kz: usize) -> Self {
+        // A zero component gives ±∞ and 0·∞ = NaN in the slab test: keep the inverse finite.
+        let inv = |x: f32| {
+            let x = if x.abs() < 1e-30 {
+                if x.is_sign_negative() {
+                    -1e-30
+                } else {
+                    1e-30
+                }
+            } else {
+                x
+            };
+            1.0 / x
+        };
+        let d = d.to_array();
+        let (kx, ky) = ((kz + 1) % 3, (kz + 2) % 3);
+        let sz = 1.0 / d[kz];
+        Self {
+            o: o.to_array(),
+            inv: [inv(d[0]), inv(d[1]), inv(d[2])],
+            sx: d[kx] * sz,
+            sy: d[ky] * sz,
+            sz,
+        }
+    }
+
+    /// Entry distances into the four boxes of a node, clipped to [t_min, t_max], and
+    /// which lanes are hit (valid children only). Four-lane arithmetic that the compiler
+    /// vectorises.
+    #[inline(always)]
+    fn slab4(&self, n: &Node4, t_min: f32, t_max: f32) -> ([f32; 4], [bool; 4]) {
+        let mut near = [0.0_f32; 4];
+        let mut hit = [false; 4];
+        for i in 0..4 {
+            let tx0 = (n.min_x[i] - self.o[0]) * self.inv[0];
+            let tx1 = (n.max_x[i] - self.o[0]) * self.inv[0];
+            let ty0 = (n.min_y[i] - self.o[1]) * self.inv[1];
+            let ty1 = (n.max_y[i] - self.o[1]) * self.inv[1];
+            let tz0 = (n.min_z[i] - self.o[2]) * self.inv[2];
+            let tz1 = (n.max_z[i] - self.o[2]) * self.inv[2];
+            let tn = fmax(
+                fmax(fmin(tx0, tx1), fmin(ty0, ty1)),
+                fmax(fmin(tz0, tz1), t_min),
+            );
+            let tf = fmin(fmin(fmax(tx0, tx1), fmax(ty0, ty1)), fmax(tz0, tz1));
+            // Grown by the rounding of both ends, whatever their signs (t_min may be < 0).
+            let tf = tf + (tf.abs() + tn.abs()) * ROBUST_MARGIN;
+            near[i] = tn;
+            hit[i] = tn <= fmin(tf, t_max);
+        }
+        for i in 0..4 {
+            hit[i] &= n.count[i] != EMPTY;
+        }
+        (near, hit)
+    }
+}
+
+/// Squared distances from `p` to the four boxes of a node (meaningless for unused lanes).
+#[inline(always)]
+fn distance4(n: &Node4, p: [f32; 3]) -> [f32; 4] {
+    let mut d2 = [0.0_f32; 4];
+    for i in 0..4 {
+        let dx = fmax(fmax(n.min_x[i] - p[0], p[0] - n.max_x[i]), 0.0);
+        let dy = fmax(fmax(n.min_y[i] - p[1], p[1] - n.max_y[i]), 0.0);
+        let dz = fmax(fmax(n.min_z[i] - p[2], p[2] - n.max_z[i]), 0.0);
+        d2[i] = dx * dx + dy * dy + dz * dz;
+    }
+    d2
+}
+
+/// The lanes that hold a child whose squared distance is at most `bound`.
+#[inline(always)]
+fn valid_within(n: &Node4, d2: &[f32; 4], bound: f32) -> [bool; 4] {
+    let mut take = [false; 4];
+    for i in 0..4 {
+        take[i] = (d2[i] <= bound) & (n.count[i] != EMPTY);
+    }
+    take
+}
+
+/// Pushes the selected lanes of a node in order of decreasing key, so that the nearest is
+/// popped first.
+#[inline(always)]
+fn push_sorted(
+    stack: &mut [Entry; STACK],
+    sp: &mut usize,
+    n: &Node4,
+    key: &[f32; 4],
+    take: &[bool; 4],
+) {
+    let mut lanes = [(0.0_f32, 0_usize); 4];
+    let mut k = 0;
+    for i in 0..4 {
+        if take[i] {
+            // Insertion by decreasing key.
+            let mut j = k;
+            while j > 0 && lanes[j - 1].0 < key[i] {
+                lanes[j] = lanes[j - 1];
+                j -= 1;
+            }
+            lanes[j] = (key[i], i);
+            k += 1;
+        }
+    }
+    for &(key, i) in &lanes[..k] {
+        if *sp < STACK {
+            stack[*sp] = Entry {
+                key,
+                index: n.child[i],
+                count: n.count[i],
+            };
+            *sp += 1;
+        }
+    }
+}
+
+#[inline(always)]
+fn fmin(a: f32, b: f32) -> f32 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+#[inline(always)]
+fn fmax(a: f32, b: f32) -> f32 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The axis of the largest |component| (the watertight test's `kz`).
+fn major_axis(d: Vec3) -> usize {
+    let a = d.abs();
+    if a.x >= a.y && a.x >= a.z {
+        0
+    } else if a.y >= a.z {
+        1
+    } else {
+        2
+    }
+}
+
+/// A candidate hit inside the triangle loop: t = `t_num / det` (both sign-normalised).
+#[derive(Clone, Copy)]
+struct Candidate {
+    tri: u32,
+    u: f32,
+    v: f32,
+    w: f32,
+    det: f32,
+}
+
+/// Woop–Benthin–Wald watertight ray–triangle test, for the ray's major axis `KZ`.
+/// Returns (U, V, W, det, T) with the hit at t = T/det, or `None` for a miss, a triangle
+/// facing the wrong way, or t outside [t_min, t_max].
+#[inline(always)]
+fn watertight<const KZ: usize>(
+    tri: &[f32; 9],
+    r: &RayData,
+    t_min: f32,
+    t_max: f32,
+    facing: Facing,
+    flip: bool,
+) -> Option<(f32, f32, f32, f32, f32)> {
+    let kx = (KZ + 1) % 3;
+    let ky = (KZ + 2) % 3;
+    let o = &r.o;
+    let a = [tri[0] - o[0], tri[1] - o[1], tri[2] - o[2]];
+    let b = [tri[3] - o[0], tri[4] - o[1], tri[5] - o[2]];
+    let c = [tri[6] - o[0], tri[7] - o[1], tri[8] - o[2]];
+    let ax = a[kx] - r.sx * a[KZ];
+    let ay = a[ky] - r.sy * a[KZ];
+    let bx = b[kx] - r.sx * b[KZ];
+    let by = b[ky] - r.sy * b[KZ];
+    let cx = c[kx] - r.sx * c[KZ];
+    let cy = c[ky] - r.sy * c[KZ];
+    let mut u = cx * by - cy * bx;
+    let mut v = ax * cy - ay * cx;
+    let mut w = bx * ay - by * ax;
+    if u == 0.0 || v == 0.0 || w == 0.0 {
+        // On an edge to f32 precision: decide in f64, exactly as the paper prescribes.
+        let f = f64::from;
+        u = (f(cx) * f(by) - f(cy) * f(bx)) as f32;
+        v = (f(ax) * f(cy) - f(ay) * f(cx)) as f32;
+        w = (f(bx) * f(ay) - f(by) * f(ax)) as f32;
+    }
+    if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+        return None;
+    }
+    let det = u + v + w;
+    // det < 0 ⟺ the ray leaves through the triangle (n · d > 0), for kx, ky, kz a cyclic
+    // permutation and d[kz] > 0; a negative d[kz] mirrors the projection.
+    let exit = (det < 0.0) != flip;
+    match facing {
+        Facing::Both => {}
+        Facing::Exit if exit => {}
+        Facing::Entry if !exit => {}
+        _ => return None,
+    }
+    if det == 0.0 || det.is_nan() {
+        return None;
+    }
+    let az = r.sz * a[KZ];
+    let bz = r.sz * b[KZ];
+    let cz = r.sz * c[KZ];
+    let t = u * az + v * bz + w * cz;
+    // Sign-normalise so that det > 0.
+    let (t, det, u, v, w) = if det < 0.0 {
+        (-t, -det, -u, -v, -w)
+    } else {
+        (t, det, u, v, w)
+    };
+    if t >= t_min * det && t <= t_max * det {
+        Some((u, v, w, det, t))
+    } else {
+        None
+    }
+}
+
+/// Squared distance from `p` to the triangle (a, b, c), with the closest point: Ericson,
+/// *Real-Time Collision Detection*, §5.1.5 (Voronoi regions of the vertices, then of the
+/// edges, then the face).
+#[inline(always)]
+#[allow(clippy::many_single_char_names)]
+pub(crate) fn closest_on_triangle(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
+    let ab = b - a;
+    let ac = c - a;
+    let ap = p - a;
+    let d1 = ab.dot(ap);
+    let d2 = ac.dot(ap);
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return a;
+    }
+    let bp = p - b;
+    let d3 = ab.dot(bp);
+    let d4 = ac.dot(bp);
+    if d3 >= 0.0 && d4 <= d3 {
+        return b;
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        let v = d1 / (d1 - d3);
+        return a + ab * v;
+    }
+    let cp = p - c;
+    let d5 = ab.dot(cp);
+    let d6 = ac.dot(cp);
+    if d6 >= 0.0 && d5 <= d6 {
+        return c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        let w = d2 / (d2 - d6);
+        return a + ac * w;
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        return b + (c - b) * w;
+    }
+    let denom = 1.0 / (va + vb + vc);
+    let v = vb * denom;
+    let w = vc * denom;
+    a + ab * v + ac * w
+}
+
+fn corners(t: &[f32; 9]) -> [Vec3; 3] {
+    [
+        Vec3::new(t[0], t[1], t[2]),
+        Vec3::new(t[3], t[4], t[5]),
+        Vec3::new(t[6], t[7], t[8]),
+    ]
+}
+
+impl Node {
+    fn aabb(&self) -> Aabb {
+        Aabb {
+            min: Vec3::from_array(self.min),
+            max: Vec3::from_array(self.max),
+        }
+    }
+}
+
+// ----------------------------------------------------------------------------------------
+// Build
+// ----------------------------------------------------------------------------------------
+
+#[derive(Clone, Copy)]
+struct Bin {
+    bounds: Aabb,
+    count: u32,
+}
+
+struct Builder<'a> {
+    tri_bounds: &'a [Aabb],
+    centroids: &'a [Vec3],
+    indices: Vec<u32>,
+    pairs: Vec<Pair>,
+    depth: usize,
+}
+
+/// A node to subdivide: where it lives, its triangle range and depth.
+struct Task {
+    pair: usize,
+    slot: usize,
+    first: usize,
+    count: usize,
+    depth: usize,
+}
+
+impl Builder<'_> {
+    fn range_bounds(&self, first: usize, count: usize) -> (Aabb, Aabb) {
+        let mut b = Aabb::EMPTY;
+        let mut c = Aabb::EMPTY;
+        for &i in &self.indices[first..first + count] {
+            b = b.union(self.tri_bounds[i as usize]);
+            c = c.grow(self.centroids[i as usize]);
+        }
+        (b, c)
+    }
+
+    /// The best binned-SAH split (axis, bin boundary) and its cost, if any split exists.
+    fn best_split(&self, first: usize, count: usize, cb: &Aabb) -> Option<(usize, usize, f32)> {
+        let mut best: Option<(usize, usize, f32)> = None;
+        for axis in 0..3 {
+            let lo = cb.min[axis];
+            let hi = cb.max[axis];
+            let width = hi - lo;
+            if width.is_nan() || width <= 0.0 {
+                continue;
+            }
+            let nb = bins_for(count);
+            let scale = nb as f32 / (hi - lo);
+            let mut bins = [Bin {
+                bounds: Aabb::EMPTY,
+                count: 0,
+            }; BINS];
+            for &i in &self.indices[first..first + count] {
+                let k = bin_of(self.centroids[i as usize][axis], lo, scale, nb);
+                bins[k].bounds = bins[k].bounds.union(self.tri_bounds[i as usize]);
+                bins[k].count += 1;
+            }
+            // Sweep from the right: suffix areas and counts.
+            let mut right_area = [0.0_f32; BINS];
+            let mut right_count = [0_u32; BINS];
+            let mut acc = Aabb::EMPTY;
+            let mut n = 0;
+            for k in (1..nb).rev() {
+                acc = acc.union(bins[k].bounds);
+                n += bins[k].count;
+                right_area[k] = acc.area();
+                right_count[k] = n;
+            }
+            let mut acc = Aabb::EMPTY;
+            let mut n = 0;
+            for k in 1..nb {
+                acc = acc.union(bins[k - 1].bounds);
+                n += bins[k - 1].count;
+                if n == 0 || right_count[k] == 0 {
+                    continue;
+                }
+                let cost = acc.area() * n as f32 + right_area[k] * right_count[k] as f32;
+                if best.is_none_or(|(_, _, c)| cost < c) {
+                    best = Some((axis, k, cost));
+                }
+            }
+        }
+        best
+    }
+
+    fn build(&mut self, count: usize) {
+        let mut tasks = vec![Task {
+            pair: 0,
+            slot: 0,
+            first: 0,
+            count,
+            depth: 1,
+        }];
+        while let Some(task) = tasks.pop() {
+            let (bounds, cb) = self.range_bounds(task.first, task.count);
+            self.depth = self.depth.max(task.depth);
+            let node = &mut self.pairs[task.pair].0[task.slot];
+            node.min = bounds.min.to_array();
+            node.max = bounds.max.to_array();
+            let Task {
+                first,
+                count,
+                depth,
+                ..
+            } = task;
+            let leaf = |this: &mut Self| {
+                let node = &mut this.pairs[task.pair].0[task.slot];
+                node.first = first as u32;
+                node.count = count as u32;
+            };
+            if count <= 1 {
+                leaf(self);
+                continue;
+            }
+            let mid = if depth < SAH_MAX_DEPTH {
+                match self.best_split(first, count, &cb) {
+                    Some((axis, k, cost)) => {
+                        // Cost in units of one triangle test; one traversal step costs 1.
+                        let area = bounds.area();
+                        let split_cost = 1.0 + cost / area;
+                        if count <= MAX_LEAF && (split_cost.is_nan() || split_cost >= count as f32)
+                        {
+                            leaf(self);
+                            continue;
+                        }
+                        let lo = cb.min[axis];
+                        let nb = bins_for(count);
+                        let scale = nb as f32 / (cb.max[axis] - lo);
+                        let centroids = self.centroids;
+                        let slice = &mut self.indices[first..first + count];
+                        first
+                            + partition(slice, |&i| {
+                                bin_of(centroids[i as usize][axis], lo, scale, nb) < k
+                            })
+                    }
+                    None => {
+                        if count <= MAX_LEAF {
+                            leaf(self);
+                            continue;
+                        }
+                        self.median_split(first, count, &cb)
+                    }
+                }
+            } else {
+                if count <= MAX_LEAF {
+                    leaf(self);
+                    continue;
+                }
+                self.median_split(first, count, &cb)
+            };
+            let child_pair = self.pairs.len();
+            self.pairs.push(Pair([EMPTY_NODE; 2]));
+            let node = &mut self.pairs[task.pair].0[task.slot];
+            node.first = child_pair as u32;
+            node.count = 0;
+            tasks.push(Task {
+                pair: child_pair,
+                slot: 1,
+                first: mid,
+                count: first + count - mid,
+                depth: depth + 1,
+            });
+            tasks.push(Task {
+                pair: child_pair,
+                slot: 0,
+                first,
+                count: mid - first,
+                depth: depth + 1,
+            });
+        }
+    }
+
+    /// Splits at the object median along the widest centroid axis (index order breaks ties).
+    fn median_split(&mut self, first: usize, count: usize, cb: &Aabb) -> usize {
+        let e = cb.extent();
+        let axis = if e.x >= e.y && e.x >= e.z {
+            0
+        } else if e.y >= e.z {
+            1
+        } else {
+            2
+        };
+        let centroids = self.centroids;
+        let half = count / 2;
+        self.indices[first..first + count].select_nth_unstable_by(half, |&i, &j| {
+            centroids[i as usize][axis]
+                .total_cmp(&centroids[j as usize][axis])
+                .then(i.cmp(&j))
+        });
+        first + half
+    }
+}
+
+/// Collapses the binary tree into 4-wide nodes: each node takes its binary children and
+/// repeatedly opens the interior one of largest surface area until it has four.
+fn collapse(pairs: &[Pair]) -> Vec<Node4> {
+    let mut nodes = vec![EMPTY_NODE4];
+    let root = pairs[0].0[0];
+    if root.count == 0 && root.first == 0 {
+        return nodes; // empty tree
+    }
+    let children = |n: &Node| pairs[n.first as usize].0;
+    let mut todo = vec![(root, 0_usize)];
+    while let Some((bin, at)) = todo.pop() {
+        let mut lanes: Vec<Node> = if bin.count > 0 {
+            vec![bin]
+        } else {
+            children(&bin).to_vec()
+        };
+        while lanes.len() < 4 {
+            let open = lanes
+                .iter()
+                .enumerate()
+                .filter(|(_, l)| l.count == 0)
+                .max_by(|(_, a), (_, b)| a.aabb().area().total_cmp(&b.aabb().area()))
+                .map(|(i, _)| i);
+            let Some(i) = open else { break };
+            let [a, b] = children(&lanes[i]);
+            lanes.splice(i..=i, [a, b]);
+        }
+        let mut node = EMPTY_NODE4;
+        for (i, l) in lanes.iter().enumerate() {
+            node.min_x[i] = l.min[0];
+            node.min_y[i] = l.min[1];
+            node.min_z[i] = l.min[2];
+            node.max_x[i] = l.max[0];
+            node.max_y[i] = l.max[1];
+            node.max_z[i] = l.max[2];
+            if l.count > 0 {
+                node.child[i] = l.first;
+                node.count[i] = l.count;
+            } else {
+                node.child[i] = nodes.len() as u32;
+                node.count[i] = 0;
+                todo.push((*l, nodes.len()));
+                nodes.push(EMPTY_NODE4);
+            }
+        }
+        nodes[at] = node;
+    }
+    nodes
+}
+
+fn bin_of(x: f32, lo: f32, scale: f32, bins: usize) -> usize {
+    let k = ((x - lo) * scale) as usize; // `as` saturates: NaN → 0
+    k.min(bins - 1)
+}
+
+/// Fewer bins for small nodes, where 32 would cost more than they gain.
+fn bins_for(count: usize) -> usize {
+    if count <= 16 {
+        8
+    } else if count <= 256 {
+        16
+    } else {
+        BINS
+    }
+}
+
+/// Stable-enough in-place partition: moves the elements satisfying `pred` to the front,
+/// returns their number.
+fn partition<T>(slice: &mut [T], pred: impl Fn(&T) -> bool) -> usize {
+    let mut i = 0;
+    let mut j = slice.len();
+    while i < j {
+        if pred(&slice[i]) {
+            i += 1;
+        } else {
+            j -= 1;
+            slice.swap(i, j);
+        }
+    }
+    i
+}
+
+// ----------------------------------------------------------------------------------------
+// Queries
+// ----------------------------------------------------------------------------------------
+
+impl Bvh {
+    /// Builds the BVH over the mesh's triangles (any mesh: validation is the caller's
+    /// business, but indices must be in range or this panics).
+    #[must_use]
+    pub fn new(mesh: &Mesh) -> Self {
+        let n = mesh.triangles.len();
+        let mut tri_bounds = Vec::with_capacity(n);
+        let mut centroids = Vec::with_capacity(n);
+        for i in 0..n {
+            let [a, b, c] = mesh.corners(i);
+            let bb = Aabb::EMPTY.grow(a).grow(b).grow(c);
+            tri_bounds.push(bb);
+            centroids.push(bb.center());
+        }
+        let mut builder = Builder {
+            tri_bounds: &tri_bounds,
+            centroids: &centroids,
+            indices: (0..n as u32).collect(),
+            pairs: Vec::with_capacity(n.max(1)),
+            depth: 0,
+        };
+        builder.pairs.push(Pair([EMPTY_NODE; 2]));
+        if n > 0 {
+            builder.build(n);
+        }
+        let mut tris = Vec::with_capacity(n);
+        let mut normals = Vec::with_capacity(n);
+        for &i in &builder.indices {
+            let [a, b, c] = mesh.corners(i as usize);
+            tris.push([a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z]);
+            normals.push(face_normal(a, b, c));
+        }
+        let bounds = if n > 0 {
+            builder.pairs[0].0[0].aabb()
+        } else {
+            Aabb::EMPTY
+        };
+        Self {
+            nodes: collapse(&builder.pairs),
+            tris,
+            normals,
+            ids: builder.indices,
+            bounds,
+            depth: builder.depth,
+        }
+    }
+
+    /// The bounding box of all triangles.
+    #[must_use]
+    pub fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    /// Number of triangles.
+    #[must_use]
+    pub fn triangle_count(&self) -> usize {
+        self.tris.len()
+    }
+
+    /// Number of 4-wide nodes.
+    #[must_use]
+    pub fn node_count(&self) -> usize {
+        if self.tris.is_empty() {
+            0
+        } else {
+            self.nodes.len()
+        }
+    }
+
+    /// Depth of the binary tree that was collapsed into the 4-wide one (1 for a single
+    /// leaf).
+    #[must_use]
+    pub fn depth(&self) -> usize {
+        self.depth
+    }
+
+    /// The nearest hit of the ray `origin + t·direction` with t in [t_min, t_max] among the
+    /// triangles facing as asked. `direction` need not be unit (t is in its units) but
+    /// must be non-zero. Watertight: a ray through an edge or vertex hits at least one of
+    /// the triangles that share it.
+    #[must_use]
+    pub fn closest_hit(
+        &self,
+        origin: Vec3,
+        direction: Vec3,
+        t_min: f32,
+        t_max: f32,
+        facing: Facing,
+    ) -> Option<Hit> {
+        match major_axis(direction) {
+            0 => self.closest_impl::<0>(origin, direction, t_min, t_max, facing),
+            1 => self.closest_impl::<1>(origin, direction, t_min, t_max, facing),
+            _ => self.closest_impl::<2>(origin, direction, t_min, t_max, facing),
+        }
+    }
+
+    /// Whether any triangle facing as asked is hit with t in [t_min, t_max] (occlusion).
+    #[must_use]
+    pub fn any_hit(
+        &self,
+        origin: Vec3,
+        direction: Vec3,
+        t_min: f32,
+        t_max: f32,
+        facing: Facing,
+    ) -> bool {
+        match major_axis(direction) {
+            0 => self.any_impl::<0>(origin, direction, t_min, t_max, facing),
+            1 => self.any_impl::<1>(origin, direction, t_min, t_max, facing),
+            _ => self.any_impl::<2>(origin, direction, t_min, t_max, facing),
+        }
+    }
+
+    fn closest_impl<const KZ: usize>(
+        &self,
+        origin: Vec3,
+        direction: Vec3,
+        t_min: f32,
+        t_max: f32,
+        facing: Facing,
+    ) -> Option<Hit> {
+        if self.tris.is_empty() {
+            return None;
+        }
+        let r = RayData::new(origin, direction, KZ);
+        let flip = direction[KZ] < 0.0;
+        // Finite, so that a missed box (entry +∞) never passes `t <= best_t`.
+        let mut best_t = t_max.min(f32::MAX);
+        let mut best: Option<Candidate> = None;
+        let mut stack = [NO_ENTRY; STACK];
+        stack[0] = Entry {
+            key: t_min,
+            index: 0,
+            count: 0,
+        };
+        let mut sp = 1;
+        while sp > 0 {
+            sp -= 1;
+            let e = stack[sp];
+            if e.key > best_t {
+                continue;
+            }
+            if e.count > 0 {
+                let first = e.index as usize;
+                let end = first + e.count as usize;
+                for (k, tri) in self.tris[first..end].iter().enumerate() {
+                    if let Some((u, v, w, det, t)) =
+                        watertight::<KZ>(tri, &r, t_min, best_t, facing, flip)
+                    {
+                        best_t = t / det;
+                        best = Some(Candidate {
+                            tri: (first + k) as u32,
+                            u,
+                            v,
+                            w,
+                            det,
+                        });
+                    }
+                }
+                continue;
+            }
+            let n = &self.nodes[e.index as usize];
+            let (near, hit) = r.slab4(n, t_min, best_t);
+            if sp + 4 > STACK {
+                return self.closest_hit_brute_force(origin, direction, t_min, t_max, facing);
+            }
+            push_sorted(&mut stack, &mut sp, n, &near, &hit);
+        }
+        let c = best?;
+        let inv = 1.0 / c.det;
+        let (u, v, w) = (c.u * inv, c.v * inv, c.w * inv);
+        let [pa, pb, pc] = corners(&self.tris[c.tri as usize]);
+        Some(Hit {
+            t: best_t,
+            triangle: self.ids[c.tri as usize],
+            barycentric: [u, v, w],
+            point: pa * u + pb * v + pc * w,
+            normal: self.normals[c.tri as usize],
+        })
+    }
+
+    fn any_impl<const KZ: usize>(
+        &self,
+        origin: Vec3,
+        direction: Vec3,
+        t_min: f32,
+        t_max: f32,
+        facing: Facing,
+    ) -> bool {
+        if self.tris.is_empty() {
+            return false;
+        }
+        let r = RayData::new(origin, direction, KZ);
+        let flip = direction[KZ] < 0.0;
+        let t_max = t_max.min(f32::MAX);
+        let mut stack = [NO_ENTRY; STACK];
+        stack[0] = Entry {
+            key: t_min,
+            index: 0,
+            count: 0,
+        };
+        let mut sp = 1;
+        while sp > 0 {
+            sp -= 1;
+            let e = stack[sp];
+            if e.count > 0 {
+                let first = e.index as usize;
+                let end = first + e.count as usize;
+                if self.tris[first..end]
+                    .iter()
+                    .any(|tri| watertight::<KZ>(tri, &r, t_min, t_max, facing, flip).is_some())
+                {
+                    return true;
+                }
+                continue;
+            }
+            let n = &self.nodes[e.index as usize];
+            let (_, hit) = r.slab4(n, t_min, t_max);
+            if sp + 4 > STACK {
+                return self
+                    .closest_hit_brute_force(origin, direction, t_min, t_max, facing)
+                    .is_some();
+            }
+            // Leaves first (they may end the query), then nodes.
+            for i in 0..4 {
+                if hit[i] && n.count[i] > 0 {
+                    stack[sp] = Entry {
+                        key: 0.0,
+                        index: n.child[i],
+                        count: n.count[i],
+                    };
+                    sp += 1;
+                }
+            }
+            for i in 0..4 {
+                if hit[i] && n.count[i] == 0 {
+                    stack[sp] = Entry {
+                        key: 0.0,
+                        index: n.child[i],
+                        count: 0,
+                    };
+                    sp += 1;
+                }
+            }
+        }
+        false
+    }
+
+    /// Whether some triangle comes within distance `radius` of `point` (the closed ball
+    /// touches the surface). Exact up to the rounding of the point–triangle distance
+    /// (Ericson §5.1.5); stops at the first such triangle. A negative or NaN radius touches
+    /// nothing.
+    #[must_use]
+    pub fn ball_intersects(&self, point: Vec3, radius: f32) -> bool {
+        if self.tris.is_empty() || radius.is_nan() || radius < 0.0 {
+            return false;
+        }
+        let r2 = radius * radius;
+        let p = point.to_array();
+        let touches = |first: u32, count: u32| {
+            let first = first as usize;
+            (first..first + count as usize).any(|k| {
+                let tri = &self.tris[k];
+                let n = self.normals[k];
+                // The distance to the plane bounds the distance to the triangle below.
+                let h = n.x * (p[0] - tri[0]) + n.y * (p[1] - tri[1]) + n.z * (p[2] - tri[2]);
+                if h * h > r2 {
+                    return false;
+                }
+                let [a, b, c] = corners(tri);
+                closest_on_triangle(point, a, b, c).distance_squared(point) <= r2
+            })
+        };
+        // Node indices only: leaves within reach are tested as soon as they are seen, and
+        // the order of the nodes does not matter for a free ball (the common answer), which
+        // must visit every node within reach anyway.
+        let mut stack = [0_u32; STACK];
+        let mut sp = 1;
+        while sp > 0 {
+            sp -= 1;
+            let n = &self.nodes[stack[sp] as usize];
+            let d2 = distance4(n, p);
+            let take = valid_within(n, &d2, r2);
+            if sp + 4 > STACK {
+                return f64::from(self.distance_brute_force(point)) <= f64::from(radius);
+            }
+            for i in 0..4 {
+                if take[i] {
+                    if n.count[i] > 0 {
+                        if touches(n.child[i], n.count[i]) {
+                            return true;
+                        }
+                    } else {
+                        stack[sp] = n.child[i];
+                        sp += 1;
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    /// The surface point nearest to `point` (branch and bound, nearer child first). `None`
+    /// for an empty BVH or a non-finite point.
+    #[must_use]
+    pub fn closest_point(&self, point: Vec3) -> Option<ClosestPoint> {
+        if self.tris.is_empty() || !point.is_finite() {
+            return None;
+        }
+        let p = point.to_array();
+        // The best squared distance in f64 (f32 cannot tell a face point at depth 1 from an
+        // edge point 3e-4 beside it), and an f32 bound for pruning, loosened by the
+        // rounding of the f32 box and plane distances.
+        let mut best64 = f64::INFINITY;
+        let mut bound = f32::INFINITY;
+        let mut best: Option<(u32, Vec3)> = None;
+        let mut stack = [NO_ENTRY; STACK];
+        let mut sp = 1;
+        while sp > 0 {
+            sp -= 1;
+            let e = stack[sp];
+            if e.key > bound {
+                continue;
+            }
+            if e.count > 0 {
+                let first = e.index as usize;
+                let end = first + e.count as usize;
+                for k in first..end {
+                    let tri = &self.tris[k];
+                    let n = self.normals[k];
+                    let h = n.x * (p[0] - tri[0]) + n.y * (p[1] - tri[1]) + n.z * (p[2] - tri[2]);
+                    if h * h > bound {
+                        continue;
+                    }
+                    let [a, b, c] = corners(tri);
+                    let q = closest_on_triangle(point, a, b, c);
+                    let d2 = distance_squared64(q, point);
+                    if d2 < best64 {
+                        best64 = d2;
+                        bound = d2 as f32 * PRUNE_SLACK;
+                        best = Some((k as u32, q));
+                    }
+                }
+                continue;
+            }
+            let n = &self.nodes[e.index as usize];
+            let d2 = distance4(n, p);
+            let take = valid_within(n, &d2, bound);
+            if sp + 4 > STACK {
+                return self.closest_point_brute_force(point);
+            }
+            push_sorted(&mut stack, &mut sp, n, &d2, &take);
+        }
+        let (k, q) = best?;
+        Some(ClosestPoint {
+            point: q,
+            normal: self.normals[k as usize],
+            distance: best64.sqrt() as f32,
+            triangle: self.ids[k as usize],
+        })
+    }
+}
+
+/// Reference answers by a linear scan over all triangles with the same primitives (for
+/// tests and benchmarks): the BVH's answers must be identical.
+impl Bvh {
+    /// [`Bvh::closest_hit`] by brute force. Ties in t go to the lowest mesh index.
+    #[must_use]
+    pub fn closest_hit_brute_force(
+        &self,
+        origin: Vec3,
+        direction: Vec3,
+        t_min: f32,
+        t_max: f32,
+        facing: Facing,
+    ) -> Option<Hit> {
+        let kz = major_axis(direction);
+        let r = RayData::new(origin, direction, kz);
+        let flip = direction[kz] < 0.0;
+        let mut best: Option<(f32, usize, f32, f32, f32, f32)> = None;
+        for (k, tri) in self.tris.iter().enumerate() {
+            let hit = match kz {
+                0 => watertight::<0>(tri, &r, t_min, t_max, facing, flip),
+                1 => watertight::<1>(tri, &r, t_min, t_max, facing, flip),
+                _ => watertight::<2>(tri, &r, t_min, t_max, facing, flip),
+            };
+            if let Some((u, v, w, det, t)) = hit {
+                let t = t / det;
+                let better = best
+                    .is_none_or(|(bt, bk, ..)| t < bt || (t == bt && self.ids[k] < self.ids[bk]));
+                if better {
+                    best = Some((t, k, u, v, w, det));
+                }
+            }
+        }
+        best.map(|(t, k, u, v, w, det)| {
+            let inv = 1.0 / det;
+            let (u, v, w) = (u * inv, v * inv, w * inv);
+            let [pa, pb, pc] = corners(&self.tris[k]);
+            Hit {
+                t,
+                triangle: self.ids[k],
+                barycentric: [u, v, w],
+                point: pa * u + pb * v + pc * w,
+                normal: self.normals[k],
+            }
+        })
+    }
+
+    /// The least distance from `point` to any triangle, by brute force (f32, the same
+    /// primitive as [`Bvh::ball_intersects`] and [`Bvh::closest_point`]).
+    #[must_use]
+    pub fn distance_brute_force(&self, point: Vec3) -> f32 {
+        self.tris
+            .iter()
+            .map(|tri| {
+                let [a, b, c] = corners(tri);
+                closest_on_triangle(point, a, b, c).distance_squared(point)
+            })
+            .fold(f32::INFINITY, f32::min)
+            .sqrt()
+    }
+
+    /// [`Bvh::closest_point`] by brute force.
+    #[must_use]
+    pub fn closest_point_brute_force(&self, point: Vec3) -> Option<ClosestPoint> {
+        if !point.is_finite() {
+            return None;
+        }
+        let mut best: Option<(f64, usize, Vec3)> = None;
+        for (k, tri) in self.tris.iter().enumerate() {
+            let [a, b, c] = corners(tri);
+            let q = closest_on_triangle(point, a, b, c);
+            let d2 = distance_squared64(q, point);
+            if best.is_none_or(|(bd, ..)| d2 < bd) {
+                best = Some((d2, k, q));
+            }
+        }
+        best.map(|(d2, k, q)| ClosestPoint {
+            point: q,
+            normal: self.normals[k],
+            distance: d2.sqrt() as f32,
+            triangle: self.ids[k],
+        })
+    }
+
+    /// The corners of mesh triangle `triangle` as stored (for checks).
+    #[must_use]
+    pub fn triangle_corners(&self, triangle: u32) -> Option<[Vec3; 3]> {
+        self.ids
+            .iter()
+            .position(|&i| i == triangle)
+            .map(|k| corners(&self.tris[k]))
+    }
+}
+
+/// Slack of the closest-point pruning bound over the best squared distance found.
+const PRUNE_SLACK: f32 = 1.0 + 1e-5;
+
+fn distance_squared64(a: Vec3, b: Vec3) -> f64 {
+    let d = [
+        f64::from(a.x) - f64::from(b.x),
+        f64::from(a.y) - f64::from(b.y),
+        f64::from(a.z) - f64::from(b.z),
+    ];
+    d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
+}
+
+/// Unit normal of (a, b, c), computed in f64 (zero if degenerate).
+fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
+    use super::{cross, dvec, norm, sub};
+    let n = cross(sub(dvec(b), dvec(a)), sub(dvec(c), dvec(a)));
+    let l = norm(n);
+    if l > 0.0 {
+        Vec3::new((n[0] / l) as f32, (n[1] / l) as f32, (n[2] / l) as f32)
+    } else {
+        Vec3::ZERO
+    }
+}
+
+/// The kernel's [`Surface`] over a closed, outward-wound mesh, through its [`Bvh`]: exits
+/// by the exit-only watertight ray query, the exact ball query, and the exact closest
+/// point. See the module docs for the t = 0 and self-intersection rules.
+#[derive(Clone, Debug)]
+pub struct MeshSurface {
+    bvh: Bvh,
+    tolerance: f32,
+}
+
+impl MeshSurface {
+    /// Builds the BVH over a mesh (which should have passed [`Mesh::validate`] and
+    /// [`Mesh::orient_outward`]).
+    #[must_use]
+    pub fn new(mesh: &Mesh) -> Self {
+        Self::from_bvh(Bvh::new(mesh))
+    }
+
+    /// Wraps an existing BVH.
+    #[must_use]
+    pub fn from_bvh(bvh: Bvh) -> Self {
+        let tolerance = EXIT_TOLERANCE * bvh.bounds().diagonal();
+        Self { bvh, tolerance }
+    }
+
+    /// The BVH.
+    #[must_use]
+    pub fn bvh(&self) -> &Bvh {
+        &self.bvh
+    }
+
+    /// The exit tolerance ε (an exit at t ≥ −ε is reported at t = 0).
+    #[must_use]
+    pub fn tolerance(&self) -> f32 {
+        self.tolerance
+    }
+}
+
+/// A far-away point for the degenerate cases (empty mesh, NaN query) of `closest_point`.
+pub(crate) const NOWHERE: SurfacePoint = SurfacePoint {
+    point: Vec3::splat(f32::INFINITY),
+    normal: Vec3::Z,
+    distance: f32::INFINITY,
+};
+
+pub(crate) fn exit(bvh: &Bvh, tol: f32, o: Vec3, d: Vec3, t_max: f32) -> Option<SurfacePoint> {
+    bvh.closest_hit(o, d, -tol, t_max, Facing::Exit)
+        .map(|h| SurfacePoint {
+            point: h.point,
+            normal: h.normal,
+            distance: if h.t > 0.0 { h.t } else { 0.0 },
+        })
+}
+
+impl Surface for MeshSurface {
+    fn intersect(&self, origin: Vec3, direction: Vec3, t_max: f32) -> Option<SurfacePoint> {
+        exit(&self.bvh, self.tolerance, origin, direction, t_max)
+    }
+
+    fn ball_is_free(&self, point: Vec3, radius: f32) -> bool {
+        !self.bvh.ball_intersects(point, radius)
+    }
+
+    fn closest_point(&self, point: Vec3) -> SurfacePoint {
+        self.bvh
+            .closest_point(point)
+            .map_or(NOWHERE, |c| SurfacePoint {
+                point: c.point,
+                normal: c.normal,
+                distance: c.distance,
+            })
+    }
+}

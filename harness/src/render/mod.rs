@@ -1,0 +1,285 @@
+//! The renderer: pure Monte Carlo, hybrid and Jensen images of a medium under point and
+//! directional lights (SPEC §5–7), over any [`Geometry`].
+//!
+//! * [`geometry`]: the [`Geometry`] trait (the kernel's `Surface` plus camera-ray, probe
+//!   and self-shadow queries), its analytic implementations, and [`SceneSurface`];
+//! * [`camera`], [`light`], [`material`]: cameras, lights and occluders with the shared
+//!   straight-line light connection, media per RGB channel and Jensen's presets;
+//! * [`incidence`]: the incidence-point sampler of SPEC §7;
+//! * [`integrator`]: the per-sample estimators;
+//! * [`film`]: exact per-pixel sums, passes, streams ([`film`] states the determinism
+//!   rule);
+//! * [`profile`]: profiles of an image averaged along one axis (E3, E4).
+//!
+//! [`render`] renders the passes in order on a rayon pool, parallel over rows, with a
+//! progress bar and an optional stop (Ctrl-C or a time budget) checked between passes;
+//! [`render_pass`] renders one pass, the unit a sharded render distributes.
+
+// NaN handling is deliberate: `!(x > 0.0)` is true for NaN, which is the point.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+pub mod camera;
+pub mod experiment;
+pub mod film;
+pub mod geometry;
+pub mod incidence;
+pub mod integrator;
+pub mod light;
+pub mod material;
+pub mod profile;
+
+use std::io::IsTerminal;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use sss_kernel::hybrid::SourcePlacement;
+
+pub use camera::{Camera, Projection};
+pub use film::{Film, PASS_SPP};
+pub use geometry::{Geometry, SceneSurface};
+pub use light::{Gloss, Light, Lights, Occluder};
+pub use material::Material;
+
+use film::{pass_count, pass_samples};
+use incidence::IncidenceSampler;
+
+/// Which subsurface estimator renders the image.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RenderMethod {
+    /// Pure Monte Carlo eye walks with next-event estimation.
+    MonteCarlo,
+    /// The hybrid method with the given source placement.
+    Hybrid(SourcePlacement),
+    /// Jensen et al. 2001: S⁽¹⁾ + S_d, with S⁽¹⁾'s light evaluated as given.
+    Jensen(SingleScatter),
+}
+
+/// Where Jensen's single-scattering term S⁽¹⁾ meets the light.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SingleScatter {
+    /// SPEC §5: each sample point connects straight toward the light and finds its own
+    /// x_i, whose visibility and F_t count (the shared straight-line connection). Equal
+    /// in expectation to pure MC's first next-event estimate.
+    #[default]
+    Connected,
+    /// The common BRDF-style shortcut: the light's direction, visibility, emission and
+    /// F_t are taken at the eye ray's entry point x_o; inside, the refracted light
+    /// direction from x_o's light is followed back from the sample point to the surface
+    /// for the attenuation e^(−σt s_i). A shadow edge on the surface then becomes a step
+    /// in S⁽¹⁾ (the discontinuity the paper reports for Jensen's method in E3).
+    AtEntry,
+}
+
+impl RenderMethod {
+    /// `mc`, `hybrid-paper`, `hybrid-nearest` or `jensen`.
+    #[must_use]
+    pub fn label(self) -> String {
+        match self {
+            Self::MonteCarlo => "mc".to_string(),
+            Self::Hybrid(p) => format!("hybrid-{}", p.name()),
+            Self::Jensen(SingleScatter::Connected) => "jensen".to_string(),
+            Self::Jensen(SingleScatter::AtEntry) => "jensen-at-entry".to_string(),
+        }
+    }
+}
+
+/// How to render.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderSettings {
+    /// The estimator.
+    pub method: RenderMethod,
+    /// Samples per pixel (≥ 1).
+    pub spp: u32,
+    /// The seed of every stream.
+    pub seed: u64,
+    /// The most scattering events per eye path.
+    pub max_events: u32,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        Self {
+            method: RenderMethod::Hybrid(SourcePlacement::Paper),
+            spp: 16,
+            seed: 1,
+            max_events: 100_000,
+        }
+    }
+}
+
+/// Everything a render needs.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// A name for headers and reports (the scene file's stem).
+    pub name: String,
+    /// The camera and resolution.
+    pub camera: Camera,
+    /// Lights and occluders.
+    pub lights: Lights,
+    /// The medium's surface.
+    pub surface: SceneSurface,
+    /// The medium per channel and the gloss.
+    pub material: Material,
+    /// Method, spp, seed, bounds.
+    pub settings: RenderSettings,
+}
+
+/// When to stop early: a flag (set by a Ctrl-C handler) and a deadline, both checked
+/// after each pass.
+#[derive(Clone, Debug, Default)]
+pub struct Stop {
+    /// Set to stop after the current pass.
+    pub flag: Option<Arc<AtomicBool>>,
+    /// Stop after the pass during which this instant passes.
+    pub deadline: Option<Instant>,
+}
+
+impl Stop {
+    /// Never stops.
+    #[must_use]
+    pub fn never() -> Self {
+        Self::default()
+    }
+
+    /// Stops after `seconds` of rendering (`None`: no budget) or when `flag` is set.
+    #[must_use]
+    pub fn new(flag: Option<Arc<AtomicBool>>, seconds: Option<f64>) -> Self {
+        Self {
+            flag,
+            deadline: seconds.map(|s| Instant::now() + Duration::from_secs_f64(s.max(0.0))),
+        }
+    }
+
+    /// Whether to stop now.
+    #[must_use]
+    pub fn requested(&self) -> bool {
+        self.flag
+            .as_ref()
+            .is_some_and(|f| f.load(Ordering::Relaxed))
+            || self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+}
+
+/// A rendered film with its wall time.
+#[derive(Clone, Debug)]
+pub struct Rendered {
+    /// The film (every pass, or those done before a stop).
+    pub film: Film,
+    /// Wall-clock seconds spent rendering.
+    pub seconds: f64,
+    /// Whether the render stopped before its last pass.
+    pub stopped: bool,
+}
+
+/// A rayon pool of a given size, or rayon's global pool.
+pub struct Pool(Option<rayon::ThreadPool>);
+
+impl Pool {
+    /// `threads` worker threads (`None`: one per core).
+    ///
+    /// # Errors
+    /// A one-line message if the threads cannot be started.
+    pub fn new(threads: Option<usize>) -> Result<Self, String> {
+        match threads {
+            None => Ok(Self(None)),
+            Some(n) => rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map(|p| Self(Some(p)))
+                .map_err(|e| format!("could not start the worker threads: {e}")),
+        }
+    }
+
+    /// Runs `f` on the pool.
+    pub fn install<T: Send>(&self, f: impl FnOnce() -> T + Send) -> T {
+        match &self.0 {
+            Some(p) => p.install(f),
+            None => f(),
+        }
+    }
+}
+
+/// Renders pass `pass` of `scene` into a new film holding only that pass, in parallel
+/// over rows on the current rayon pool; `progress` advances by one per pixel sample.
+#[must_use]
+pub fn render_pass(scene: &Scene, pass: u32, progress: &ProgressBar) -> Film {
+    let camera = &scene.camera;
+    let settings = &scene.settings;
+    let mut film = Film::new(camera.width, camera.height, settings.spp, settings.seed);
+    let samples = pass_samples(settings.spp, pass);
+    if samples.is_empty() {
+        return film;
+    }
+    film.passes.insert(pass);
+    let width = camera.width as usize;
+    let per_row = (width * samples.len()) as u64;
+    film.pixels
+        .par_chunks_mut(width)
+        .enumerate()
+        .for_each(|(row, pixels)| {
+            let mut sampler = IncidenceSampler::new();
+            for (column, sums) in pixels.iter_mut().enumerate() {
+                for sample in samples.clone() {
+                    let value = integrator::render_sample(
+                        scene,
+                        &scene.surface,
+                        column as u32,
+                        row as u32,
+                        sample,
+                        &mut sampler,
+                    );
+                    sums.add(&value);
+                }
+            }
+            progress.inc(per_row);
+        });
+    film
+}
+
+/// Renders every pass of `scene` in order on `pool`, folding each into the film, and
+/// stops early if `stop` asks: it is checked after each pass, so at least one pass is
+/// always rendered.
+#[must_use]
+pub fn render(scene: &Scene, pool: &Pool, progress: &ProgressBar, stop: &Stop) -> Rendered {
+    let start = Instant::now();
+    let settings = &scene.settings;
+    let camera = &scene.camera;
+    let mut film = Film::new(camera.width, camera.height, settings.spp, settings.seed);
+    let passes = pass_count(settings.spp);
+    let mut stopped = false;
+    for pass in 0..passes {
+        let part = pool.install(|| render_pass(scene, pass, progress));
+        // Same render, disjoint passes: cannot fail.
+        let _ = film.fold(&part);
+        if pass + 1 < passes && stop.requested() {
+            stopped = true;
+            break;
+        }
+    }
+    Rendered {
+        film,
+        seconds: start.elapsed().as_secs_f64(),
+        stopped,
+    }
+}
+
+/// A progress bar on stderr over `len` pixel samples labelled `label`; hidden with
+/// `quiet` or when stderr is not a terminal.
+#[must_use]
+pub fn progress_bar(len: u64, label: &str, quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
+    let style = ProgressStyle::with_template(
+        "{msg:>14} [{bar:40}] {human_pos}/{human_len} samples, {elapsed} (eta {eta})",
+    )
+    .unwrap_or_else(|_| ProgressStyle::default_bar())
+    .progress_chars("=> ");
+    bar.set_style(style);
+    bar.set_message(label.to_string());
+    bar
+}

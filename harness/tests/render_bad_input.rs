@@ -1,0 +1,122 @@
+//! Invalid scenes and options: one line on stderr naming the problem, exit code 2, no
+//! panic.
+
+mod common;
+
+use std::path::PathBuf;
+
+const GOOD: &str = r#"
+[camera]
+kind = "orthographic"
+position = [0, 0, 10]
+direction = [0, 0, -1]
+width = 5
+resolution = [4, 4]
+
+[[light]]
+kind = "directional"
+direction = [0, 0, -1]
+irradiance = 1
+
+[surface]
+kind = "halfspace"
+
+[material]
+sigma_a = 0.01
+sigma_s = 0.99
+
+[render]
+spp = 1
+"#;
+
+fn scene_file(dir: &PathBuf, name: &str, text: &str) -> String {
+    std::fs::create_dir_all(dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+fn assert_one_line_error(args: &[&str], needle: &str) {
+    let out = common::sss(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
+    assert!(
+        stderr.contains(needle),
+        "{args:?}: expected {needle:?} in {stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn invalid_scenes_are_one_line_errors() {
+    let dir = std::env::temp_dir().join(format!("sss-render-bad-{}", std::process::id()));
+    let out = dir.join("o.exr");
+    let out = out.to_str().unwrap();
+    let cases = [
+        ("syntax.toml", "[camera\nkind = 1".to_string(), "line 1"),
+        (
+            "negative.toml",
+            GOOD.replace("sigma_a = 0.01", "sigma_a = -0.01"),
+            "sigma_a",
+        ),
+        (
+            "nan.toml",
+            GOOD.replace("sigma_s = 0.99", "sigma_s = nan"),
+            "sigma_s",
+        ),
+        (
+            "preset.toml",
+            GOOD.replace("sigma_a = 0.01\nsigma_s = 0.99", "preset = \"jelly\""),
+            "unknown material preset \"jelly\"",
+        ),
+        ("spp.toml", GOOD.replace("spp = 1", "spp = 0"), "spp"),
+        (
+            "fov.toml",
+            GOOD.replace("width = 5", "width = inf"),
+            "width",
+        ),
+        (
+            "key.toml",
+            GOOD.replace("width = 5", "width = 5\nzoom = 3"),
+            "zoom",
+        ),
+        (
+            "eta.toml",
+            GOOD.replace("sigma_s = 0.99", "sigma_s = 0.99\neta = 0"),
+            "eta",
+        ),
+    ];
+    for (name, text, needle) in &cases {
+        let path = scene_file(&dir, name, text);
+        assert_one_line_error(&["render", &path, "--out", out], needle);
+    }
+    let good = scene_file(&dir, "good.toml", GOOD);
+    assert_one_line_error(&["render", &good, "--out", out, "--spp", "0"], "spp");
+    assert_one_line_error(&["render", &good, "--out", "o.jpg"], ".exr or .png");
+    assert_one_line_error(
+        &["render", &good, "--out", out, "--time-budget", "nan"],
+        "time-budget",
+    );
+    assert_one_line_error(
+        &["render", "/nonexistent/scene.toml", "--out", out],
+        "cannot read scene",
+    );
+    assert_one_line_error(
+        &["render", &good, "--out", out, "--reference", &good],
+        "EXR",
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn invalid_experiment_options_are_one_line_errors() {
+    assert_one_line_error(&["shadow", "--spp", "0"], "spp");
+    assert_one_line_error(&["shadow", "--light-angle", "nan"], "light-angle");
+    assert_one_line_error(&["shadow", "--eta", "-1"], "eta");
+    assert_one_line_error(&["shadow", "--width", "0"], "width");
+    assert_one_line_error(&["wedge", "--angle", "90"], "angle");
+    assert_one_line_error(&["wedge", "--max-thickness", "0"], "max-thickness");
+    assert_one_line_error(&["wedge", "--ratio", "nan"], "ratio");
+    assert_one_line_error(&["wedge", "--plot", "w.jpg"], "plot");
+}

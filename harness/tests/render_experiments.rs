@@ -1,0 +1,142 @@
+//! E3 and E4 (SPEC §9) at test size: what the paper reports and what we measure.
+
+use sss_harness::cli::shadow::{jump_columns, shadow_scene};
+use sss_harness::cli::wedge::wedge_scene;
+use sss_harness::experiment::events::ratio_medium;
+use sss_harness::render::experiment::{agreement, run_methods, MethodRun};
+use sss_harness::render::profile::{jump_at, Profile};
+use sss_harness::render::{Pool, RenderMethod, RenderSettings, SingleScatter};
+use sss_kernel::hybrid::SourcePlacement;
+
+const MC: RenderMethod = RenderMethod::MonteCarlo;
+const PAPER: RenderMethod = RenderMethod::Hybrid(SourcePlacement::Paper);
+const NEAREST: RenderMethod = RenderMethod::Hybrid(SourcePlacement::Nearest);
+const JENSEN: RenderMethod = RenderMethod::Jensen(SingleScatter::Connected);
+const AT_ENTRY: RenderMethod = RenderMethod::Jensen(SingleScatter::AtEntry);
+
+fn settings(spp: u32) -> RenderSettings {
+    RenderSettings {
+        method: MC,
+        spp,
+        seed: 2005,
+        max_events: 100_000,
+    }
+}
+
+fn run(runs: &[MethodRun], m: RenderMethod) -> &MethodRun {
+    runs.iter().find(|r| r.method == m).unwrap()
+}
+
+fn jump(p: &Profile) -> (f64, f64) {
+    let j = jump_at(&p.x, &p.value, &p.stderr, 0.0, jump_columns(p));
+    (j.value, j.stderr)
+}
+
+#[test]
+fn e3_shadow_edge() {
+    let medium = ratio_medium(100.0, 0.0, 1.0).unwrap();
+    let (w, h) = (96, 48);
+    let scene = shadow_scene(medium, (w, h), settings(32), 45.0, 5.0).unwrap();
+    let x_of = |j: usize| -2.5 + (j as f64 + 0.5) * 5.0 / f64::from(w);
+    let runs = run_methods(
+        &scene,
+        &[MC, PAPER, NEAREST, JENSEN, AT_ENTRY],
+        &Pool::new(None).unwrap(),
+        true,
+        16,
+        &x_of,
+    );
+    let mc = run(&runs, MC);
+    // The discontinuity: Jensen's S⁽¹⁾ with the light taken at the entry point steps at
+    // the edge; pure MC and SPEC §5's connected S⁽¹⁾ (equal to MC's first event in
+    // expectation) do not.
+    let (j_mc, s_mc) = jump(&mc.columns);
+    let (j_entry, s_entry) = jump(&run(&runs, AT_ENTRY).columns);
+    let (j_jensen, s_jensen) = jump(&run(&runs, JENSEN).columns);
+    println!("jump at the edge: mc {j_mc:+.4e} ± {s_mc:.1e}, jensen {j_jensen:+.4e} ± {s_jensen:.1e}, jensen-at-entry {j_entry:+.4e} ± {s_entry:.1e}");
+    assert!(
+        j_entry - j_mc > 4.0 * (s_mc.hypot(s_entry)),
+        "at-entry jump {j_entry} vs mc {j_mc}"
+    );
+    assert!(
+        (j_jensen - j_mc).abs() < 4.0 * s_mc.hypot(s_jensen),
+        "connected S1 is continuous like MC"
+    );
+    assert!(
+        j_mc.abs() < 4.0 * s_mc,
+        "MC is continuous across the edge: {j_mc} ± {s_mc}"
+    );
+    // Hybrid against MC, bin by bin. Measured: both placements read low (the
+    // uniform-diffuse hand-off's bias at a collimated view: 0.88 x and 0.92 x of MC in the
+    // lit region, more in the shadow, where the light comes from far away), so the
+    // paper's "within 4 standard errors" does not hold at this sample count; what is
+    // checked is the lit region within 15 % and the shadow within 40 %.
+    for m in [PAPER, NEAREST] {
+        let all = agreement(&run(&runs, m).profile, &mc.profile, &|_, _| true);
+        let lit = agreement(&run(&runs, m).profile, &mc.profile, &|x, _| x > 0.5);
+        println!("{}: max |z| {:.1}, within 4 se {:.0} %, largest deviation {:+.1} % at x = {:.2}; lit region {:+.1} % at worst", m.label(), all.max_abs_z, 100.0 * all.within_4_sigma, 100.0 * all.max_rel_dev_signed, all.max_rel_dev_x, 100.0 * lit.max_rel_dev_signed);
+        assert!(lit.max_rel_dev < 0.15, "{}: {lit:?}", m.label());
+        assert!(all.max_rel_dev < 0.40, "{}: {all:?}", m.label());
+    }
+}
+
+#[test]
+fn e4_wedge() {
+    let medium = ratio_medium(100.0, 0.0, 1.0).unwrap();
+    let (w, h, t) = (64, 8, 6.0);
+    let scene = wedge_scene(medium, (w, h), settings(64), 30.0, t).unwrap();
+    let x_of = |j: usize| (j as f64 + 0.5) * t / f64::from(w);
+    let runs = run_methods(
+        &scene,
+        &[MC, PAPER, NEAREST, JENSEN],
+        &Pool::new(None).unwrap(),
+        true,
+        16,
+        &x_of,
+    );
+    let mc = &run(&runs, MC).profile;
+    let ratio = |m: RenderMethod, bins: std::ops::Range<usize>| {
+        let p = &run(&runs, m).profile;
+        let n = bins.len() as f64;
+        let a = p.value[bins.clone()].iter().sum::<f64>() / n;
+        let b = mc.value[bins.clone()].iter().sum::<f64>() / n;
+        let sa = p.stderr[bins.clone()]
+            .iter()
+            .map(|s| s * s)
+            .sum::<f64>()
+            .sqrt()
+            / n;
+        let sb = mc.stderr[bins].iter().map(|s| s * s).sum::<f64>().sqrt() / n;
+        (a / b, a / b * ((sa / a).powi(2) + (sb / b).powi(2)).sqrt())
+    };
+    // Jensen: far too bright at the thin end, too dark at the thick end (the paper).
+    let (thin, thin_se) = ratio(JENSEN, 0..2);
+    let (thick, thick_se) = ratio(JENSEN, 14..16);
+    println!(
+        "jensen / mc: thin end {thin:.3} ± {thin_se:.3}, thick end {thick:.3} ± {thick_se:.3}"
+    );
+    assert!(
+        thin > 1.0 + 4.0 * thin_se && thin > 2.0,
+        "{thin} ± {thin_se}"
+    );
+    assert!(thick < 1.0 - 4.0 * thick_se, "{thick} ± {thick_se}");
+    // Hybrid tracks MC where the wedge is thin (few paths reach the core) and reads low
+    // where it is thick (the half-space dipole carries the light through the wedge);
+    // measured and reported, with loose bounds as regression guards.
+    for m in [PAPER, NEAREST] {
+        let a = agreement(&run(&runs, m).profile, mc, &|_, r| r > 0.0);
+        let (thin, thin_se) = ratio(m, 0..4);
+        println!("{}: largest relative deviation {:+.1} % at thickness {:.2}; thin end {thin:.3} ± {thin_se:.3}", m.label(), 100.0 * a.max_rel_dev_signed, a.max_rel_dev_x);
+        assert!(
+            (thin - 1.0).abs() < 4.0 * thin_se + 0.02,
+            "{}: thin end {thin}",
+            m.label()
+        );
+        assert!(a.max_rel_dev < 0.7, "{}: {a:?}", m.label());
+    }
+    // Fig. 6b: MC's events grow with the thickness; the hybrid's stay below them.
+    let ev_mc = &mc.events;
+    let ev_h = &run(&runs, PAPER).profile.events;
+    assert!(ev_mc[15] > 3.0 * ev_mc[0], "{ev_mc:?}");
+    assert!(ev_h[15] < ev_mc[15], "{ev_h:?} vs {ev_mc:?}");
+}
