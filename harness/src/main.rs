@@ -22,8 +22,8 @@ enum Command {
     Slab(cli::slab::SlabArgs),
     /// E2: mean scattering events per photon against sigma_s/sigma_a and g (Fig. 6a).
     Events(cli::events::EventsArgs),
-    /// Merge the partial files of a sharded run (`sss slab --shard I/N --partial FILE`)
-    /// into the output of the unsharded run, bit for bit.
+    /// Merge the partial files of a sharded run (`sss slab|render … --shard I/N --partial
+    /// FILE`) into the output of the unsharded run, bit for bit.
     Merge(cli::merge::MergeArgs),
     /// Render a TOML scene by pure MC, hybrid or Jensen to EXR or PNG.
     Render(cli::render::RenderArgs),
@@ -31,6 +31,8 @@ enum Command {
     Shadow(cli::shadow::ShadowArgs),
     /// E4: transmission through a wedge, and events against thickness (Fig. 5c, 6b).
     Wedge(cli::wedge::WedgeArgs),
+    /// Every experiment (E1–E5) with plots, images, JSON and a report.md.
+    Figures(cli::figures::FiguresArgs),
 }
 
 fn main() -> ExitCode {
@@ -42,6 +44,7 @@ fn main() -> ExitCode {
         Command::Render(args) => cli::render::run(args),
         Command::Shadow(args) => cli::shadow::run(args),
         Command::Wedge(args) => cli::wedge::run(args),
+        Command::Figures(args) => cli::figures::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -31,7 +31,11 @@
 //! inward = [-1, 0, 0]
 //!
 //! [surface]
-//! kind = "halfspace"          # or "slab" (thickness), "wedge" (angle_deg)
+//! kind = "halfspace"          # or "slab" (thickness), "wedge" (angle_deg), or "mesh":
+//!                             #   path = "out/meshes/bunny.obj" (OBJ/PLY/OFF, relative to
+//!                             #   the working directory) or builtin = "bunny"; scale
+//!                             #   (about the origin, default 1), translate = [x, y, z],
+//!                             #   normals = "flat"
 //!
 //! [material]
 //! preset = "marble"           # Jensen et al. 2001 (mm⁻¹, η = 1.3, g = 0), or give
@@ -60,8 +64,10 @@ use sss_kernel::geometry::{HalfSpace, Slab, Wedge};
 use sss_kernel::hybrid::SourcePlacement;
 use sss_kernel::{Medium, Vec3};
 
+use crate::mesh::{builtin, Mesh};
 use crate::render::geometry::SceneSurface;
 use crate::render::material::{preset, preset_names, PRESET_ETA};
+use crate::render::mesh_geometry::MeshGeometry;
 use crate::render::{
     Camera, Gloss, Light, Lights, Material, Occluder, Projection, RenderMethod, RenderSettings,
     Scene, SingleScatter,
@@ -174,7 +180,24 @@ enum SurfaceFile {
     Wedge {
         angle_deg: f64,
     },
-    Mesh {},
+    Mesh {
+        path: Option<String>,
+        builtin: Option<String>,
+        #[serde(default = "default_scale")]
+        scale: f64,
+        #[serde(default)]
+        translate: [f64; 3],
+        #[serde(default = "default_normals")]
+        normals: String,
+    },
+}
+
+fn default_scale() -> f64 {
+    1.0
+}
+
+fn default_normals() -> String {
+    "flat".to_string()
 }
 
 #[derive(Debug, Deserialize)]
@@ -467,9 +490,20 @@ fn build(name: &str, file: SceneFile) -> Result<Scene, String> {
                 Wedge::new(angle_deg.to_radians() as f32).map_err(|e| bad(name, e))?,
             )
         }
-        SurfaceFile::Mesh {} => {
-            return Err(bad(name, "surface kind \"mesh\" is not supported by this build yet: expected halfspace, slab or wedge"));
-        }
+        SurfaceFile::Mesh {
+            path,
+            builtin,
+            scale,
+            translate,
+            normals,
+        } => mesh_surface(
+            name,
+            path.as_deref(),
+            builtin.as_deref(),
+            scale,
+            translate,
+            &normals,
+        )?,
     };
 
     let material = material(name, &file.material)?;
@@ -482,6 +516,56 @@ fn build(name: &str, file: SceneFile) -> Result<Scene, String> {
         material,
         settings,
     })
+}
+
+/// `kind = "mesh"`: a mesh file (OBJ/PLY/OFF, a relative path from the working
+/// directory) or a built-in asset, validated and oriented outward, then scaled about the
+/// origin and translated; flat (per-triangle) normals.
+fn mesh_surface(
+    name: &str,
+    path: Option<&str>,
+    builtin: Option<&str>,
+    scale: f64,
+    translate: [f64; 3],
+    normals: &str,
+) -> Result<SceneSurface, String> {
+    if normals != "flat" {
+        return Err(bad(
+            name,
+            format!("invalid surface normals = \"{normals}\": expected \"flat\""),
+        ));
+    }
+    if !(scale.is_finite() && scale > 0.0 && (scale as f32).is_finite() && (scale as f32) > 0.0) {
+        return Err(bad(
+            name,
+            format!("invalid surface scale = {scale}: expected a number > 0"),
+        ));
+    }
+    let translation = vec3(name, "surface translate", translate)?;
+    let mut mesh = match (path, builtin) {
+        (Some(p), None) => {
+            Mesh::load(p)
+                .map_err(|e| bad(name, format!("mesh: {e}")))?
+                .mesh
+        }
+        (None, Some("bunny")) => {
+            builtin::try_bunny().map_err(|e| bad(name, format!("built-in mesh: {e}")))?
+        }
+        (None, Some(other)) => {
+            return Err(bad(
+                name,
+                format!("unknown surface builtin = \"{other}\": expected \"bunny\""),
+            ))
+        }
+        _ => {
+            return Err(bad(
+                name,
+                "invalid mesh surface: give exactly one of path and builtin",
+            ))
+        }
+    };
+    mesh.transform(scale as f32, translation);
+    Ok(MeshGeometry::new(&mesh).into_scene_surface())
 }
 
 fn material(name: &str, m: &MaterialFile) -> Result<Material, String> {

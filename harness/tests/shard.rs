@@ -352,11 +352,11 @@ fn merge_refuses_mismatched_runs() {
         "another version (written by sss 9.9.9",
     );
     let kind = d.join("kind.sssp");
-    forge(&b, &kind, |h| h.kind = "render".to_string());
+    forge(&b, &kind, |h| h.kind = "tiles".to_string());
     refused(&merge(&[a.clone(), kind.clone()], &[]), "another kind");
     refused(
         &merge(&[kind], &[]),
-        "cannot merge partials of kind \"render\"",
+        "cannot merge partials of kind \"tiles\"",
     );
     // The same pair merges.
     ok(&merge(&[a, b], &[]), "the right pair");

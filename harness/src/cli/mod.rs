@@ -7,6 +7,7 @@
 //! is checked here or by `sss_kernel::Medium::new`.
 
 pub mod events;
+pub mod figures;
 pub mod merge;
 pub mod render;
 pub mod shadow;

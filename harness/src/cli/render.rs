@@ -7,6 +7,11 @@
 //! stops after the current pass (of [`PASS_SPP`] samples per pixel) and writes the mean
 //! over the passes done; the EXR header and the report say how many samples per pixel the
 //! image holds.
+//!
+//! `--shard I/N --partial FILE` renders only shard I of N (its share of the passes) and
+//! writes a partial film instead of an image; `sss merge FILE… --out IMAGE` writes the
+//! image of the whole render from the partials, the bytes this command writes
+//! ([`crate::shard::render`]).
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -20,8 +25,10 @@ use crate::output::compare::{compare, write_comparison_png, Comparison};
 use crate::output::exr::{read_exr, write_exr};
 use crate::output::image::{auto_exposure, write_png, write_scalar_png, RgbImage};
 use crate::render::film::Component;
-use crate::render::{progress_bar, render, Pool, Stop, PASS_SPP};
+use crate::render::{progress_bar, render, Pool, Rendered, Stop, PASS_SPP};
 use crate::scene::{load_scene, method_from_names};
+use crate::shard::render::write_partial;
+use crate::shard::ShardSpec;
 
 /// `--method`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -50,9 +57,10 @@ pub enum PlacementArg {
 pub struct RenderArgs {
     /// The scene file (TOML).
     pub scene: PathBuf,
-    /// The output image: .exr (linear f32) or .png (tone-mapped sRGB).
-    #[arg(long, value_name = "FILE")]
-    pub out: PathBuf,
+    /// The output image: .exr (linear f32) or .png (tone-mapped sRGB). Not with
+    /// --partial: `sss merge --out FILE` writes a sharded render's image.
+    #[arg(long, value_name = "FILE", required_unless_present = "partial")]
+    pub out: Option<PathBuf>,
     /// The subsurface method (default: the scene's, else hybrid).
     #[arg(long, value_enum)]
     pub method: Option<RenderMethodArg>,
@@ -91,6 +99,52 @@ pub struct RenderArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Render only shard I of N (0-based, 0 <= I < N: contiguous passes of 8 samples per
+    /// pixel) and write it to --partial; `sss merge --out FILE` combines the partials into
+    /// this render's image.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Write the (shard's) partial film to this file instead of an image (with --partial
+    /// alone: the whole render as shard 0/1).
+    #[arg(long, value_name = "FILE")]
+    pub partial: Option<PathBuf>,
+}
+
+impl RenderArgs {
+    /// `--shard I/N --partial FILE`, validated: `None` for an unsharded render.
+    ///
+    /// # Errors
+    /// [`CliError::Input`]: a bad `I/N`, `--shard` without `--partial`, or `--partial`
+    /// with an output option or a time budget (the outputs belong to `sss merge`; a shard
+    /// renders all its passes).
+    pub fn shard_plan(&self) -> Result<Option<(ShardSpec, PathBuf)>, CliError> {
+        let shard = self
+            .shard
+            .as_deref()
+            .map(str::parse::<ShardSpec>)
+            .transpose()
+            .map_err(CliError::Input)?;
+        let outputs = self.out.is_some()
+            || self.reference.is_some()
+            || self.diagnostics
+            || self.exposure.is_some()
+            || self.json;
+        match (&self.partial, shard) {
+            (None, None) => Ok(None),
+            (None, Some(s)) => Err(CliError::Input(format!(
+                "invalid shard = {s} without --partial: expected --partial FILE to write the shard's film to"
+            ))),
+            (Some(path), _) if outputs => Err(CliError::Input(format!(
+                "invalid --partial {} with --out, --reference, --diagnostics, --exposure or --json: expected those on sss merge, which writes the merged image",
+                path.display()
+            ))),
+            (Some(path), _) if self.time_budget.is_some() => Err(CliError::Input(format!(
+                "invalid --partial {} with --time-budget: expected a shard to render all its passes (split the render into more shards instead)",
+                path.display()
+            ))),
+            (Some(path), s) => Ok(Some((s.unwrap_or(ShardSpec::WHOLE), path.clone()))),
+        }
+    }
 }
 
 /// The report of a render.
@@ -133,8 +187,11 @@ fn sibling(path: &Path, suffix: &str, ext: &str) -> PathBuf {
     path.with_file_name(format!("{stem}-{suffix}.{ext}"))
 }
 
-/// The output format of `--out`.
-fn out_format(path: &Path) -> Result<bool, CliError> {
+/// The output format of `--out`: `true` for EXR, `false` for PNG.
+///
+/// # Errors
+/// [`CliError::Input`] for another extension.
+pub fn out_format(path: &Path) -> Result<bool, CliError> {
     match path
         .extension()
         .and_then(|e| e.to_str())
@@ -150,13 +207,46 @@ fn out_format(path: &Path) -> Result<bool, CliError> {
     }
 }
 
+/// `--exposure`: `None`, or a finite number > 0.
+///
+/// # Errors
+/// [`CliError::Input`] naming the value.
+pub fn check_exposure(exposure: Option<f32>) -> Result<(), CliError> {
+    match exposure {
+        Some(e) if !(e.is_finite() && e > 0.0) => Err(CliError::Input(format!(
+            "invalid exposure = {e}: expected a finite number > 0"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// Reads the reference EXR at `path` and checks it is `width` × `height`.
+///
+/// # Errors
+/// [`CliError::Input`]: unreadable, or another size.
+pub fn load_reference(path: &Path, width: u32, height: u32) -> Result<RgbImage, CliError> {
+    let (image, _) = read_exr(path).map_err(CliError::Input)?;
+    if (image.width, image.height) != (width, height) {
+        return Err(CliError::Input(format!(
+            "invalid reference {}: it is {}x{}, expected the scene's {width}x{height}",
+            path.display(),
+            image.width,
+            image.height,
+        )));
+    }
+    Ok(image)
+}
+
 /// `sss render`.
 ///
 /// # Errors
 /// [`CliError::Input`] for a bad scene or option (before any work),
 /// [`CliError::Failure`] if an output cannot be written.
 pub fn run(args: &RenderArgs) -> Result<(), CliError> {
-    let exr = out_format(&args.out)?;
+    let partial = args.shard_plan()?;
+    if let Some(out) = &args.out {
+        out_format(out)?;
+    }
     check_threads(args.threads)?;
     if let Some(t) = args.time_budget {
         if !(t.is_finite() && t >= 0.0) {
@@ -165,13 +255,7 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
             )));
         }
     }
-    if let Some(e) = args.exposure {
-        if !(e.is_finite() && e > 0.0) {
-            return Err(CliError::Input(format!(
-                "invalid exposure = {e}: expected a finite number > 0"
-            )));
-        }
-    }
+    check_exposure(args.exposure)?;
     let mut scene = load_scene(&args.scene).map_err(CliError::Input)?;
     if args.method.is_some() || args.placement.is_some() {
         let current = scene.settings.method;
@@ -208,21 +292,34 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         super::at_least_one("max-events", u64::from(m))?;
         scene.settings.max_events = m;
     }
+    if let Some((shard, path)) = partial {
+        // No Ctrl-C handler: an interrupted shard ends at once and leaves no partial.
+        let pool = Pool::new(args.threads).map_err(CliError::Failure)?;
+        let (header, trailer) =
+            write_partial(&scene, &args.scene, shard, &path, &pool, args.quiet)?;
+        println!(
+            "wrote {}: shard {} of run {}, passes {}..{} of {}, {} of {} samples per pixel, {:.2} s",
+            path.display(),
+            header.shard,
+            header.run_hash,
+            header.chunks.start,
+            header.chunks.end,
+            header.chunks.total,
+            header.units.shard,
+            header.units.total,
+            trailer.seconds.iter().sum::<f64>()
+        );
+        return Ok(());
+    }
+    let out = args.out.as_deref().ok_or_else(|| {
+        CliError::Input("invalid render: expected --out FILE or --partial FILE".to_string())
+    })?;
     let reference = match &args.reference {
-        Some(path) => {
-            let (image, _) = read_exr(path).map_err(CliError::Input)?;
-            if (image.width, image.height) != (scene.camera.width, scene.camera.height) {
-                return Err(CliError::Input(format!(
-                    "invalid reference {}: it is {}x{}, expected the scene's {}x{}",
-                    path.display(),
-                    image.width,
-                    image.height,
-                    scene.camera.width,
-                    scene.camera.height
-                )));
-            }
-            Some(image)
-        }
+        Some(path) => Some(load_reference(
+            path,
+            scene.camera.width,
+            scene.camera.height,
+        )?),
         None => None,
     };
 
@@ -242,25 +339,87 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     );
     let rendered = render(&scene, &pool, &bar, &stop);
     bar.finish_and_clear();
-    let film = &rendered.film;
-    let image = RgbImage::new(film.width, film.height, film.image());
-    let spp = film.samples_per_pixel();
     if rendered.stopped {
+        let film = &rendered.film;
         eprintln!(
-            "stopped after {} of {} passes: the image has {spp} of {} samples per pixel",
+            "stopped after {} of {} passes: the image has {} of {} samples per pixel",
             film.passes.len(),
             crate::render::film::pass_count(scene.settings.spp),
+            film.samples_per_pixel(),
             scene.settings.spp
         );
     }
+    let labels = RenderLabels {
+        scene: scene.name.clone(),
+        method: scene.settings.method.label(),
+        seed: scene.settings.seed,
+        spp_requested: scene.settings.spp,
+    };
+    let outputs = RenderOutputs {
+        out,
+        reference: reference.as_ref(),
+        diagnostics: args.diagnostics,
+        exposure: args.exposure,
+        json: args.json,
+    };
+    write_outputs(&labels, &rendered, &outputs)
+}
+
+/// What an image's header and report name besides the film: the scene, method, seed and
+/// requested samples per pixel.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RenderLabels {
+    /// The scene's name.
+    pub scene: String,
+    /// The method's label.
+    pub method: String,
+    /// The seed.
+    pub seed: u64,
+    /// Samples per pixel requested.
+    pub spp_requested: u32,
+}
+
+/// The output options of `sss render`, validated (and of `sss merge` of its partials).
+#[derive(Clone, Copy, Debug)]
+pub struct RenderOutputs<'a> {
+    /// The image: .exr or .png.
+    pub out: &'a Path,
+    /// A reference image of the film's size.
+    pub reference: Option<&'a RgbImage>,
+    /// Also write the diagnostics images.
+    pub diagnostics: bool,
+    /// The PNG exposure (`None`: automatic).
+    pub exposure: Option<f32>,
+    /// Print the report as JSON.
+    pub json: bool,
+}
+
+/// Writes the image of `rendered` (EXR with its header attributes, or PNG), the
+/// diagnostics and the comparison if asked, and prints the report: the output of
+/// `sss render`, and of `sss merge` of its partials (so a merged render writes the same
+/// bytes; `sss.seconds` apart).
+///
+/// # Errors
+/// [`CliError::Failure`] if an output cannot be written.
+pub fn write_outputs(
+    labels: &RenderLabels,
+    rendered: &Rendered,
+    outputs: &RenderOutputs<'_>,
+) -> Result<(), CliError> {
+    let out = outputs.out;
+    let exr = out_format(out)?;
+    let reference = outputs.reference;
+    let film = &rendered.film;
+    let image = RgbImage::new(film.width, film.height, film.image());
+    let spp = film.samples_per_pixel();
     let attrs = vec![
-        ("sss.scene".to_string(), scene.name.clone()),
-        ("sss.method".to_string(), scene.settings.method.label()),
-        ("sss.seed".to_string(), scene.settings.seed.to_string()),
+        ("sss.scene".to_string(), labels.scene.clone()),
+        ("sss.method".to_string(), labels.method.clone()),
+        ("sss.seed".to_string(), labels.seed.to_string()),
         ("sss.spp".to_string(), spp.to_string()),
         (
             "sss.spp_requested".to_string(),
-            scene.settings.spp.to_string(),
+            labels.spp_requested.to_string(),
         ),
         ("sss.pass_spp".to_string(), PASS_SPP.to_string()),
         (
@@ -268,35 +427,33 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
             format!("{:.3}", rendered.seconds),
         ),
     ];
-    let exposure = args
+    let exposure = outputs
         .exposure
-        .unwrap_or_else(|| auto_exposure(reference.as_ref().unwrap_or(&image)));
+        .unwrap_or_else(|| auto_exposure(reference.unwrap_or(&image)));
     if exr {
-        write_exr(&args.out, &image, &attrs).map_err(CliError::Failure)?;
+        write_exr(out, &image, &attrs).map_err(CliError::Failure)?;
     } else {
-        write_png(&args.out, &image, exposure).map_err(CliError::Failure)?;
+        write_png(out, &image, exposure).map_err(CliError::Failure)?;
     }
-    if args.diagnostics {
+    if outputs.diagnostics {
         let (w, h) = (film.width, film.height);
         let k: Vec<f64> = film.pixels.iter().map(|p| p.k_ud()).collect();
-        write_scalar_png(&sibling(&args.out, "kud", "png"), w, h, &k, 1.0)
-            .map_err(CliError::Failure)?;
+        write_scalar_png(&sibling(out, "kud", "png"), w, h, &k, 1.0).map_err(CliError::Failure)?;
         let events: Vec<f64> = film.pixels.iter().map(|p| p.mean_events()).collect();
         let max = events.iter().copied().fold(0.0, f64::max);
-        write_scalar_png(&sibling(&args.out, "events", "png"), w, h, &events, max)
+        write_scalar_png(&sibling(out, "events", "png"), w, h, &events, max)
             .map_err(CliError::Failure)?;
         for (name, which) in [
             ("directional", Component::Directional),
             ("diffuse", Component::Diffuse),
         ] {
             let part = RgbImage::new(w, h, film.component(which));
-            write_exr(&sibling(&args.out, name, "exr"), &part, &attrs)
-                .map_err(CliError::Failure)?;
+            write_exr(&sibling(out, name, "exr"), &part, &attrs).map_err(CliError::Failure)?;
         }
     }
-    let comparison = match &reference {
+    let comparison = match reference {
         Some(r) => {
-            write_comparison_png(&sibling(&args.out, "compare", "png"), &image, r)
+            write_comparison_png(&sibling(out, "compare", "png"), &image, r)
                 .map_err(CliError::Failure)?;
             Some(compare(&image, r).map_err(CliError::Input)?)
         }
@@ -306,10 +463,10 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     let n = image.pixels.len().max(1) as f64;
     let mean = [0, 1, 2].map(|c| image.pixels.iter().map(|p| f64::from(p[c])).sum::<f64>() / n);
     let report = RenderReport {
-        scene: scene.name.clone(),
-        method: scene.settings.method.label(),
-        seed: scene.settings.seed,
-        spp_requested: scene.settings.spp,
+        scene: labels.scene.clone(),
+        method: labels.method.clone(),
+        seed: labels.seed,
+        spp_requested: labels.spp_requested,
         spp,
         stopped: rendered.stopped,
         seconds: rendered.seconds,
@@ -320,7 +477,7 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         truncated: totals.truncated,
         comparison,
     };
-    if args.json {
+    if outputs.json {
         let text = serde_json::to_string(&report)
             .map_err(|e| CliError::Failure(format!("cannot format the JSON: {e}")))?;
         println!("{text}");
@@ -332,7 +489,7 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
             film.width,
             film.height,
             spp,
-            if rendered.stopped { format!(" (of {})", scene.settings.spp) } else { String::new() },
+            if rendered.stopped { format!(" (of {})", labels.spp_requested) } else { String::new() },
             report.seed,
             report.seconds,
             mean[0],
@@ -341,7 +498,7 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
             report.k_ud,
             report.mean_events,
             report.truncated,
-            args.out.display()
+            out.display()
         );
         if let Some(c) = &report.comparison {
             println!(

@@ -80,17 +80,19 @@ pub fn tone_map(image: &RgbImage, exposure: f32) -> Vec<u8> {
         .collect()
 }
 
-/// Writes 8-bit RGB bytes as a PNG, creating the directory.
+/// Writes 8-bit RGB bytes as a PNG, creating the directory (atomically:
+/// [`super::write_atomic`]).
 ///
 /// # Errors
 /// A one-line message naming the file.
 pub fn write_png_bytes(path: &Path, width: u32, height: u32, bytes: Vec<u8>) -> Result<(), String> {
-    super::create_parent(path)?;
     let buffer = ::image::RgbImage::from_raw(width, height, bytes)
         .ok_or_else(|| format!("cannot write {}: wrong buffer size", path.display()))?;
+    let mut png = std::io::Cursor::new(Vec::new());
     buffer
-        .save_with_format(path, ::image::ImageFormat::Png)
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+        .write_to(&mut png, ::image::ImageFormat::Png)
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    super::write_atomic(path, png.get_ref())
 }
 
 /// Writes `image` tone-mapped (module docs) as an sRGB PNG.

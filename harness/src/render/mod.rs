@@ -26,6 +26,7 @@ pub mod incidence;
 pub mod integrator;
 pub mod light;
 pub mod material;
+pub mod mesh_geometry;
 pub mod profile;
 
 use std::io::IsTerminal;

@@ -1,6 +1,6 @@
 //! The partial file container (format version 1, laid out in the [module docs](super)):
 //! magic, version, JSON header, payload, JSON trailer, CRC-32. Kind-agnostic: the payload
-//! is bytes here, its records belong to the kind ([`super::slab`]).
+//! is bytes here, its records belong to the kind ([`super::slab`], [`super::render`]).
 
 use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
@@ -31,7 +31,7 @@ pub fn tool() -> String {
 pub struct Header {
     /// `sss <version>` of the writer.
     pub tool: String,
-    /// The payload kind: `slab` (`render` reserved).
+    /// The payload kind: `slab` or `render`.
     pub kind: String,
     /// The canonical command line of the whole run (no `--shard`, `--partial`,
     /// `--threads`).
@@ -46,7 +46,7 @@ pub struct Header {
     pub shard: ShardSpec,
     /// The chunks it covers.
     pub chunks: Chunks,
-    /// The units of work (photons) it covers.
+    /// The units of work (photons, or samples per pixel) it covers.
     pub units: Units,
     /// The payload's shape.
     pub payload: PayloadShape,
@@ -61,7 +61,7 @@ pub struct Chunks {
     pub end: u64,
     /// The run's number of chunks, ⌈total units / size⌉.
     pub total: u64,
-    /// Units (photons) per chunk.
+    /// Units (photons; samples per pixel for a render) per chunk.
     pub size: u64,
 }
 
@@ -73,10 +73,10 @@ impl Chunks {
     }
 }
 
-/// Units of work: photons for a slab.
+/// Units of work: photons for a slab, samples per pixel for a render.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Units {
-    /// `photons`.
+    /// `photons` or `samples per pixel`.
     pub name: String,
     /// In this shard's chunks.
     pub shard: u64,
@@ -87,9 +87,12 @@ pub struct Units {
 /// The payload: `sections` × `records` records of `record_bytes` bytes.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct PayloadShape {
-    /// The sections in order (for a slab: the photon-tracing methods).
+    /// The sections in order (for a slab: the photon-tracing methods; for a render:
+    /// `film`).
     pub sections: Vec<String>,
-    /// Records per section: one per chunk, `chunks.end − chunks.start`.
+    /// Records per section ([`records_for`]): for a slab one per chunk,
+    /// `chunks.end − chunks.start`; for a render one (the shard's film), none for an
+    /// empty shard.
     pub records: u64,
     /// Bytes per record.
     pub record_bytes: u64,
@@ -110,6 +113,20 @@ impl PayloadShape {
 pub struct Trailer {
     /// Wall-clock seconds of the shard, one per method of the run (in output order).
     pub seconds: Vec<f64>,
+}
+
+/// The records per section a partial of `kind` holds for the chunks `range`: a slab
+/// shard stores every chunk's tally (its floating-point fold must happen in chunk order,
+/// across shards, in the merge); a render shard stores its passes already folded into one
+/// film (the sums are integers, so the fold is exact in any grouping), none if empty.
+#[must_use]
+pub fn records_for(kind: &str, range: &Range<u64>) -> u64 {
+    let chunks = range.end.saturating_sub(range.start);
+    if kind == super::render::KIND {
+        u64::from(chunks > 0)
+    } else {
+        chunks
+    }
 }
 
 /// The units in chunks `range` of a run of `total` units in chunks of `size`.
@@ -151,11 +168,12 @@ impl Header {
                 c.start, c.end, self.units.name, self.units.shard
             ));
         }
-        if self.payload.records != c.end - c.start {
+        if self.payload.records != records_for(&self.kind, &expected) {
             return Err(format!(
-                "{} records per section for {} chunks",
+                "{} records per section for {} chunks of a {} partial",
                 self.payload.records,
-                c.end - c.start
+                c.end - c.start,
+                self.kind
             ));
         }
         Ok(())

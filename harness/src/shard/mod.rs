@@ -3,7 +3,7 @@
 //! bit (SPEC §8).
 //!
 //! ## Shards
-//! A run of `P` photons has `C = ⌈P / 4096⌉` chunks ([`crate::parallel`]). Shard `I` of
+//! (For `sss slab`; a render's chunks are its sample passes: [`render`].) A run of `P` photons has `C = ⌈P / 4096⌉` chunks ([`crate::parallel`]). Shard `I` of
 //! `N` (0-based, `0 ≤ I < N`, written `I/N`) covers the contiguous chunks
 //! `[⌊I·C/N⌋, ⌊(I+1)·C/N⌋)` ([`ShardSpec::chunks`]): shards differ by at most one chunk, and
 //! with `N > C` some shards are empty (valid; their partial has an empty chunk range and
@@ -62,10 +62,20 @@
 //!   truncated; f64 total, total², the ledger's incident, exited, absorbed, dipole,
 //!   truncated, roulette, max photon imbalance; then f64 ring sums ×bins, ring sums of
 //!   squares ×bins, band sums ×bands, band sums of squares ×bands.
-//! * `"render"` is reserved for `sss render --shard`: the same container, chunks of
-//!   sample passes or tiles, its own `run` (scene hash, camera, samples) and records. A new
-//!   kind adds a module beside [`slab`] and one arm in `sss merge`'s dispatch on `kind`;
-//!   the container ([`mod@format`]) and the set checks ([`set`]) are kind-agnostic.
+//! * `"render"` ([`render`], `sss render SCENE --shard I/N --partial FILE`): the chunks
+//!   are sample passes of 8 samples per pixel (`units` are `samples per pixel`; shard I
+//!   renders passes ⌊I·P/N⌋ .. ⌊(I+1)·P/N⌋ of the whole image), `run` names the scene (its
+//!   name and `scene_hash`, FNV-1a-64 of the canonical scene description and every
+//!   render setting), method, placement, seed, spp, event bound and resolution; one
+//!   section `film` of **one** record (none for an empty shard): the shard's passes folded
+//!   into one film, 288 bytes a pixel (exact i128 sums and u64 counts). A shard may
+//!   pre-fold because the film's sums are integers: the fold is exact in any grouping and
+//!   order, so the merged film is the single run's bit for bit ([`render`] says why passes
+//!   and not tiles).
+//!
+//! A new kind adds a module beside [`slab`] and [`render`] and one arm in `sss merge`'s
+//! dispatch on `kind`; the container ([`mod@format`]) and the set checks ([`set`]) are
+//! kind-agnostic (but for [`format::records_for`], the records a kind keeps per chunk).
 //!
 //! A change of layout bumps [`FORMAT_VERSION`]; readers refuse other versions.
 //!
@@ -84,6 +94,7 @@
 //! incomplete set, naming the missing shards (or chunk ranges) unless `--allow-partial`.
 
 pub mod format;
+pub mod render;
 pub mod set;
 pub mod slab;
 

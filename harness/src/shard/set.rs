@@ -22,8 +22,10 @@ pub struct Coverage {
     pub units: u64,
     /// Units in the run.
     pub total_units: u64,
-    /// The unit's name (`photons`).
+    /// The unit's name (`photons`, `samples per pixel`).
     pub unit_name: String,
+    /// What the kind calls its chunks: `chunks` (of photons), `passes` (of samples).
+    pub chunk_name: String,
 }
 
 impl Coverage {
@@ -33,8 +35,8 @@ impl Coverage {
         self.missing.is_empty()
     }
 
-    /// `missing shards 2/7, 5/7` or `missing chunks 3..5, 9..10 of 13` (at most ten
-    /// named, then how many more).
+    /// `missing shards 2/7, 5/7` or `missing chunks 3..5, 9..10 of 13` (`passes` for a
+    /// render; at most ten named, then how many more).
     #[must_use]
     pub fn describe_missing(&self, total_chunks: u64) -> String {
         const SHOWN: usize = 10;
@@ -53,7 +55,8 @@ impl Coverage {
                 list(shards.iter().map(ToString::to_string).collect())
             ),
             None => format!(
-                "missing chunks {} of {total_chunks}",
+                "missing {} {} of {total_chunks}",
+                self.chunk_name,
                 list(
                     self.missing
                         .iter()
@@ -75,7 +78,9 @@ impl Coverage {
     }
 }
 
-/// The first top-level key whose values differ in two JSON objects, with both values.
+/// The first top-level key whose values differ in two JSON objects, with both values;
+/// a key ending in `_hash` only if no other key differs (a hash differs whenever a value
+/// it covers does: the value says more).
 fn first_difference(
     a: &serde_json::Value,
     b: &serde_json::Value,
@@ -84,11 +89,17 @@ fn first_difference(
         v.map_or_else(|| "nothing".to_string(), ToString::to_string)
     };
     match (a.as_object(), b.as_object()) {
-        (Some(a), Some(b)) => a
-            .keys()
-            .chain(b.keys().filter(|k| !a.contains_key(*k)))
-            .find(|k| a.get(*k) != b.get(*k))
-            .map(|k| (k.clone(), text(a.get(k)), text(b.get(k)))),
+        (Some(a), Some(b)) => {
+            let differ = || {
+                a.keys()
+                    .chain(b.keys().filter(|k| !a.contains_key(*k)))
+                    .filter(|k| a.get(*k) != b.get(*k))
+            };
+            differ()
+                .find(|k| !k.ends_with("_hash"))
+                .or_else(|| differ().next())
+                .map(|k| (k.clone(), text(a.get(k)), text(b.get(k))))
+        }
         _ => (a != b).then(|| ("run".to_string(), a.to_string(), b.to_string())),
     }
 }
@@ -239,5 +250,11 @@ pub fn check(partials: &[Partial]) -> Result<Coverage, ShardError> {
         units: partials.iter().map(|p| p.header.units.shard).sum(),
         total_units: a.units.total,
         unit_name: a.units.name.clone(),
+        chunk_name: if a.kind == super::render::KIND {
+            "passes"
+        } else {
+            "chunks"
+        }
+        .to_string(),
     })
 }
