@@ -208,22 +208,30 @@ impl<T, S: FnMut(u64, T)> Ordered<T, S> {
     }
 }
 
-/// A progress bar on stderr of `len` steps labelled `label`; hidden with `quiet` or when
-/// stderr is not a terminal (pipes, CI, tests).
+/// A progress bar on stderr of `len` steps of `unit` (photons, samples) labelled
+/// `label`, with an ETA; hidden with `quiet` or when stderr is not a terminal (pipes, CI,
+/// tests).
 #[must_use]
-pub fn progress_bar(len: u64, label: &str, quiet: bool) -> ProgressBar {
+pub fn progress_bar_of(len: u64, unit: &str, label: &str, quiet: bool) -> ProgressBar {
     if quiet || !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
     }
     let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
-    let style = ProgressStyle::with_template(
-        "{msg:>14} [{bar:40}] {human_pos}/{human_len} photons, {elapsed} (eta {eta})",
-    )
-    .unwrap_or_else(|_| ProgressStyle::default_bar())
-    .progress_chars("=> ");
+    let template = format!(
+        "{{msg:>14}} [{{bar:40}}] {{human_pos}}/{{human_len}} {unit}, {{elapsed}} (eta {{eta}})"
+    );
+    let style = ProgressStyle::with_template(&template)
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> ");
     bar.set_style(style);
     bar.set_message(label.to_string());
     bar
+}
+
+/// [`progress_bar_of`] photons.
+#[must_use]
+pub fn progress_bar(len: u64, label: &str, quiet: bool) -> ProgressBar {
+    progress_bar_of(len, "photons", label, quiet)
 }
 
 #[cfg(test)]

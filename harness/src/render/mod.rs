@@ -29,12 +29,11 @@ pub mod material;
 pub mod mesh_geometry;
 pub mod profile;
 
-use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use indicatif::ProgressBar;
 use rayon::prelude::*;
 use sss_kernel::hybrid::SourcePlacement;
 
@@ -271,16 +270,5 @@ pub fn render(scene: &Scene, pool: &Pool, progress: &ProgressBar, stop: &Stop) -
 /// `quiet` or when stderr is not a terminal.
 #[must_use]
 pub fn progress_bar(len: u64, label: &str, quiet: bool) -> ProgressBar {
-    if quiet || !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
-    let style = ProgressStyle::with_template(
-        "{msg:>14} [{bar:40}] {human_pos}/{human_len} samples, {elapsed} (eta {eta})",
-    )
-    .unwrap_or_else(|_| ProgressStyle::default_bar())
-    .progress_chars("=> ");
-    bar.set_style(style);
-    bar.set_message(label.to_string());
-    bar
+    crate::parallel::progress_bar_of(len, "samples", label, quiet)
 }
