@@ -24,7 +24,7 @@ pub struct FresnelTerms {
 }
 
 /// Clamps a cosine to [0, 1]; NaN becomes 0 (grazing), the conservative edge.
-fn unit_cosine(cos: f32) -> f32 {
+pub(crate) fn unit_cosine(cos: f32) -> f32 {
     if cos >= 1.0 {
         1.0
     } else if cos > 0.0 {
@@ -105,8 +105,15 @@ pub fn refract(d: Vec3, n: Vec3, eta: f32) -> Option<Vec3> {
     if terms.reflectance >= 1.0 && terms.cos_t == 0.0 {
         return None;
     }
+    Some(transmitted(d, n_i, cos_i, eta, terms.cos_t))
+}
+
+/// The refracted direction `t = d/η + (cos_i/η − cos_t) n_i` for Fresnel terms already
+/// computed (`cos_i` clamped to [0, 1], `n_i` the normal on the incident side): what
+/// [`refract`] returns, for a caller that has `cos_t` from [`fresnel_dielectric`].
+pub(crate) fn transmitted(d: Vec3, n_i: Vec3, cos_i: f32, eta: f32, cos_t: f32) -> Vec3 {
     let inv_eta = 1.0 / eta;
-    Some(d * inv_eta + n_i * (cos_i * inv_eta - terms.cos_t))
+    d * inv_eta + n_i * (cos_i * inv_eta - cos_t)
 }
 
 /// The Egan & Hilgeman fit of the diffuse Fresnel reflectance used by Jensen et al. 2001:

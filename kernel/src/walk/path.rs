@@ -7,7 +7,7 @@ use rand_core::Rng;
 use super::{Absorption, Ledger, Method, Outcome, PathStart, Tally, WalkConfig, WalkSummary};
 use crate::flight::sample_free_flight;
 use crate::frame::unit_or_z;
-use crate::fresnel::{fresnel_dielectric, reflect, refract};
+use crate::fresnel::{fresnel_dielectric, reflect, transmitted, unit_cosine};
 use crate::geometry::Surface;
 use crate::hybrid::{isotropic_source_position, isotropic_weight, IsotropicSource, SwitchRule};
 use crate::medium::Medium;
@@ -80,15 +80,23 @@ where
             let (reflects, outside) = if matched {
                 (false, direction)
             } else {
-                let reflectance = fresnel_dielectric(inv_eta, cos_i).reflectance;
+                let terms = fresnel_dielectric(inv_eta, cos_i);
+                let reflectance = terms.reflectance;
                 let reflects =
                     reflectance >= 1.0 || (reflectance > 0.0 && unit_f32(rng) < reflectance);
                 let outside = if reflects {
                     direction
                 } else {
-                    // Refraction out of a dense medium rounds |d| by up to ~1e-6: renormalise
-                    // (no sqrt when it is already unit within 2⁻²¹).
-                    unit_or_z(refract(direction, hit.normal, inv_eta).unwrap_or(direction))
+                    // Refract with the terms just computed (the exit's incident-side normal
+                    // is −n). Out of a dense medium this rounds |d| by up to ~1e-6:
+                    // renormalise (no sqrt when it is already unit within 2⁻²¹).
+                    unit_or_z(transmitted(
+                        direction,
+                        -hit.normal,
+                        unit_cosine(cos_i),
+                        inv_eta,
+                        terms.cos_t,
+                    ))
                 };
                 (reflects, outside)
             };
