@@ -49,6 +49,8 @@
 //! spp = 16
 //! seed = 1
 //! max_events = 100000
+//! shadow_roulette = 1e-3      # transmittance floor of the shadow rays' (unbiased)
+//!                             #   Russian roulette; 0 = exact connections
 //! ```
 //!
 //! A preset's σ are per millimetre; `mm_per_unit` (default 1) is the length of one scene
@@ -70,7 +72,7 @@ use crate::render::material::{preset, preset_names, PRESET_ETA};
 use crate::render::mesh_geometry::MeshGeometry;
 use crate::render::{
     Camera, Gloss, Light, Lights, Material, Occluder, Projection, RenderMethod, RenderSettings,
-    Scene, SingleScatter,
+    Scene, ShadowRoulette, SingleScatter,
 };
 
 /// The largest accepted image side in pixels.
@@ -227,6 +229,7 @@ struct RenderFile {
     spp: Option<u32>,
     seed: Option<u64>,
     max_events: Option<u32>,
+    shadow_roulette: Option<f64>,
 }
 
 /// A one-line error with the file's name in front.
@@ -693,6 +696,16 @@ pub fn method_from_names(method: &str, placement: &str) -> Result<RenderMethod, 
     }
 }
 
+/// The shadow-ray roulette with transmittance floor `floor`.
+///
+/// # Errors
+/// `invalid shadow_roulette = X: expected a number in [0, 1)`.
+pub fn shadow_roulette(floor: f64) -> Result<ShadowRoulette, String> {
+    ShadowRoulette::new(floor as f32)
+        .filter(|_| floor.is_finite())
+        .ok_or_else(|| format!("invalid shadow_roulette = {floor}: expected a number in [0, 1)"))
+}
+
 fn settings(name: &str, r: &RenderFile) -> Result<RenderSettings, String> {
     let d = RenderSettings::default();
     let method = method_from_names(
@@ -714,11 +727,16 @@ fn settings(name: &str, r: &RenderFile) -> Result<RenderSettings, String> {
             "invalid render max_events = 0: expected an integer >= 1",
         ));
     }
+    let shadow_roulette = match r.shadow_roulette {
+        None => d.shadow_roulette,
+        Some(floor) => shadow_roulette(floor).map_err(|e| bad(name, e))?,
+    };
     Ok(RenderSettings {
         method,
         spp,
         seed: r.seed.unwrap_or(d.seed),
         max_events,
+        shadow_roulette,
     })
 }
 

@@ -86,6 +86,11 @@ fn invalid_scenes_are_one_line_errors() {
             GOOD.replace("sigma_s = 0.99", "sigma_s = 0.99\neta = 0"),
             "eta",
         ),
+        (
+            "roulette.toml",
+            GOOD.replace("spp = 1", "spp = 1\nshadow_roulette = 1.5"),
+            "invalid shadow_roulette = 1.5: expected a number in [0, 1)",
+        ),
     ];
     for (name, text, needle) in &cases {
         let path = scene_file(&dir, name, text);
@@ -94,6 +99,10 @@ fn invalid_scenes_are_one_line_errors() {
     let good = scene_file(&dir, "good.toml", GOOD);
     assert_one_line_error(&["render", &good, "--out", out, "--spp", "0"], "spp");
     assert_one_line_error(&["render", &good, "--out", "o.jpg"], ".exr or .png");
+    assert_one_line_error(
+        &["render", &good, "--out", out, "--shadow-roulette", "-0.1"],
+        "shadow_roulette = -0.1",
+    );
     assert_one_line_error(
         &["render", &good, "--out", out, "--time-budget", "nan"],
         "time-budget",

@@ -17,6 +17,7 @@ fn settings(method: RenderMethod, spp: u32) -> RenderSettings {
         spp,
         seed: 5,
         max_events: 100_000,
+        ..RenderSettings::default()
     }
 }
 

@@ -20,6 +20,7 @@ fn settings(spp: u32) -> RenderSettings {
         spp,
         seed: 2005,
         max_events: 100_000,
+        ..RenderSettings::default()
     }
 }
 

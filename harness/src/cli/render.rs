@@ -76,6 +76,10 @@ pub struct RenderArgs {
     /// Most scattering events per eye path (default: the scene's, else 100000).
     #[arg(long, allow_negative_numbers = true)]
     pub max_events: Option<u32>,
+    /// Transmittance floor of the shadow rays' Russian roulette, in [0, 1) (default: the
+    /// scene's, else 0.001; 0 = exact connections). Unbiased either way.
+    #[arg(long, value_name = "FLOOR", allow_negative_numbers = true)]
+    pub shadow_roulette: Option<f64>,
     /// Worker threads (default: one per core). The image does not depend on it.
     #[arg(long, allow_negative_numbers = true)]
     pub threads: Option<usize>,
@@ -291,6 +295,10 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     if let Some(m) = args.max_events {
         super::at_least_one("max-events", u64::from(m))?;
         scene.settings.max_events = m;
+    }
+    if let Some(floor) = args.shadow_roulette {
+        scene.settings.shadow_roulette =
+            crate::scene::shadow_roulette(floor).map_err(CliError::Input)?;
     }
     if let Some((shard, path)) = partial {
         // No Ctrl-C handler: an interrupted shard ends at once and leaves no partial.

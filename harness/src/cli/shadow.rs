@@ -581,6 +581,7 @@ pub fn run(args: &ShadowArgs) -> Result<(), CliError> {
         spp: plan.spp,
         seed: c.seed,
         max_events: c.max_events,
+        ..RenderSettings::default()
     };
     let scene = shadow_scene(
         plan.medium,

@@ -218,6 +218,7 @@ pub fn run(args: &WedgeArgs) -> Result<(), CliError> {
         spp: plan.spp,
         seed: c.seed,
         max_events: c.max_events,
+        ..RenderSettings::default()
     };
     let scene = wedge_scene(
         plan.medium,

@@ -189,6 +189,7 @@ fn walk<G: Geometry + ?Sized>(
         lights: &scene.lights,
         medium,
         channel,
+        roulette: scene.settings.shadow_roulette,
     };
     let mut handoff = ProbeHandoff {
         geometry,
@@ -240,6 +241,7 @@ fn jensen<G: Geometry + ?Sized>(
         lights: &scene.lights,
         medium,
         channel,
+        roulette: scene.settings.shadow_roulette,
     };
     if inside {
         let p = start.entry.point + start.direction * flight;

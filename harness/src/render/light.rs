@@ -35,6 +35,24 @@
 //! With several lights, [`StraightConnection`] picks one uniformly per event (one ξ,
 //! weight N; no ξ is drawn for a single light), while the irradiance at a surface point
 //! ([`Lights::irradiance`], the dipole's E(x_i)) and the gloss sum over all lights.
+//!
+//! ## Shadow-ray roulette (unbiased)
+//! Deep inside a thick medium almost every connection is attenuated to nothing, yet each
+//! costs two rays: the exit ray (step 1) and the visibility ray (step 2). With a
+//! transmittance floor T_f > 0 ([`ShadowRoulette`]), the connection plays Russian roulette
+//! on both, which leaves its expectation unchanged:
+//!
+//! * at η = 1 the exit ray is first cast only to the cut-off length s_f = ln(1/T_f)/σt;
+//!   if it finds no exit there, e^(−σt s) < T_f and the connection survives with
+//!   probability [`ShadowRoulette::SURVIVAL`] (one ξ), weighted by its inverse, and casts
+//!   the full ray. (At η ≠ 1 the attenuated length s' can be shorter than s, so s gives no
+//!   bound and the full ray is always cast.)
+//! * once the exit is known, an attenuation T = F_t e^(−σt s') below T_f survives with
+//!   probability T/T_f (one ξ) before the visibility ray is cast, weighted by T_f/T.
+//!
+//! A surviving connection's weighted value is at most E·T_f/[`ShadowRoulette::SURVIVAL`]
+//! (E its unattenuated emission), so the variance it adds is bounded and small. T_f = 0
+//! turns the roulette off and draws no ξ.
 
 use sss_kernel::fresnel::{fresnel_reflectance, fresnel_transmittance, reflect, refract};
 use sss_kernel::geometry::SurfacePoint;
@@ -353,14 +371,18 @@ impl Lights {
 
     /// The straight-line connection (module docs) from `p` inside the medium to `light`:
     /// the refracted direction at p and the light's value there (emission, F_t,
-    /// attenuation), or `None` if no light arrives.
-    pub fn connect<G: Geometry + ?Sized>(
+    /// attenuation), or `None` if no light arrives. `roulette` (module docs) may draw up
+    /// to two ξ from `rng`; [`ShadowRoulette::OFF`] draws none and is exact.
+    #[allow(clippy::too_many_arguments)] // the connection's context, kept flat
+    pub fn connect<G: Geometry + ?Sized, R: Rng + ?Sized>(
         &self,
         geometry: &G,
         medium: &Medium,
         light: &Light,
         p: Vec3,
         channel: usize,
+        roulette: &ShadowRoulette,
+        rng: &mut R,
     ) -> Option<LightSample> {
         let toward = light.toward(p)?;
         let reach = if toward.distance.is_finite() {
@@ -368,19 +390,27 @@ impl Lights {
         } else {
             f32::MAX
         };
-        let exit: SurfacePoint = geometry.intersect(p, toward.direction, reach)?;
+        let eta = medium.eta();
+        let mut weight = 1.0_f32;
+        let cutoff = roulette.cutoff(medium);
+        let exit: SurfacePoint = if cutoff < reach {
+            match geometry.intersect(p, toward.direction, cutoff) {
+                Some(exit) => exit,
+                None => {
+                    if !(unit_f32(rng) < ShadowRoulette::SURVIVAL) {
+                        return None;
+                    }
+                    weight = 1.0 / ShadowRoulette::SURVIVAL;
+                    geometry.intersect(p, toward.direction, reach)?
+                }
+            }
+        } else {
+            geometry.intersect(p, toward.direction, reach)?
+        };
         let cos_b = toward.direction.dot(exit.normal);
         if !(cos_b > 0.0) {
             return None;
         }
-        let rest = Toward {
-            distance: toward.distance - exit.distance,
-            ..toward
-        };
-        if !self.visible(geometry, exit.point, exit.normal, &rest) {
-            return None;
-        }
-        let eta = medium.eta();
         let f_t = fresnel_transmittance(eta, cos_b);
         if !(f_t > 0.0) {
             return None;
@@ -393,11 +423,78 @@ impl Lights {
             let refracted = refract(-toward.direction, exit.normal, eta)?;
             (exit.distance * cos_b / cos_t.max(1e-12), refracted)
         };
-        let value = light.emission(p, channel) * f_t * libm::expf(-medium.sigma_t() * distance);
+        let attenuation = f_t * libm::expf(-medium.sigma_t() * distance);
+        if !(attenuation > 0.0) {
+            return None;
+        }
+        if attenuation < roulette.floor {
+            let survival = attenuation / roulette.floor;
+            if !(unit_f32(rng) < survival) {
+                return None;
+            }
+            weight /= survival;
+        }
+        let rest = Toward {
+            distance: toward.distance - exit.distance,
+            ..toward
+        };
+        if !self.visible(geometry, exit.point, exit.normal, &rest) {
+            return None;
+        }
+        let value = light.emission(p, channel) * attenuation * weight;
         if value > 0.0 && value.is_finite() {
             Some(LightSample { direction, value })
         } else {
             None
+        }
+    }
+}
+
+/// Russian roulette on the straight connection's rays (module docs, "Shadow-ray
+/// roulette"): the transmittance floor T_f.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadowRoulette {
+    /// T_f in [0, 1): attenuations below it play roulette; 0 turns it off.
+    pub floor: f32,
+}
+
+impl ShadowRoulette {
+    /// Exact connections: no roulette, no ξ drawn.
+    pub const OFF: Self = Self { floor: 0.0 };
+
+    /// The default floor, 10⁻³ (cut-off length ln(10³)/σt ≈ 6.9 mean free paths).
+    pub const DEFAULT_FLOOR: f32 = 1e-3;
+
+    /// The probability that a connection with no exit within the cut-off survives.
+    pub const SURVIVAL: f32 = 0.1;
+
+    /// The roulette with floor `floor`; `None` unless 0 ≤ floor < 1.
+    #[must_use]
+    pub fn new(floor: f32) -> Option<Self> {
+        (floor >= 0.0 && floor < 1.0).then_some(Self { floor })
+    }
+
+    /// The exit ray's cut-off length ln(1/T_f)/σt in `medium` (module docs), or +∞ when
+    /// the roulette is off, η ≠ 1 (no bound from the straight length) or the length is
+    /// not finite.
+    #[must_use]
+    pub fn cutoff(&self, medium: &Medium) -> f32 {
+        if !(self.floor > 0.0) || medium.eta() != 1.0 {
+            return f32::INFINITY;
+        }
+        let s = -libm::logf(self.floor) / medium.sigma_t();
+        if s.is_finite() && s > 0.0 {
+            s
+        } else {
+            f32::INFINITY
+        }
+    }
+}
+
+impl Default for ShadowRoulette {
+    fn default() -> Self {
+        Self {
+            floor: Self::DEFAULT_FLOOR,
         }
     }
 }
@@ -412,6 +509,8 @@ pub struct StraightConnection<'a, G: ?Sized> {
     pub medium: &'a Medium,
     /// The RGB channel (0, 1, 2).
     pub channel: usize,
+    /// The shadow-ray roulette.
+    pub roulette: ShadowRoulette,
 }
 
 impl<G: Geometry + ?Sized> Connection for StraightConnection<'_, G> {
@@ -425,6 +524,8 @@ impl<G: Geometry + ?Sized> Connection for StraightConnection<'_, G> {
                 &self.lights.lights[0],
                 point,
                 self.channel,
+                &self.roulette,
+                rng,
             ),
             _ => {
                 let k = ((unit_f32(rng) * n as f32) as usize).min(n - 1);
@@ -434,6 +535,8 @@ impl<G: Geometry + ?Sized> Connection for StraightConnection<'_, G> {
                     &self.lights.lights[k],
                     point,
                     self.channel,
+                    &self.roulette,
+                    rng,
                 )?;
                 sample.value *= n as f32;
                 Some(sample)
@@ -502,10 +605,80 @@ mod tests {
                 &lights.lights[0],
                 Vec3::new(0.0, 0.0, -1.5),
                 0,
+                &ShadowRoulette::OFF,
+                &mut sss_kernel::rng::stream(1, 0),
             )
             .unwrap();
         assert_eq!(s.direction, Vec3::NEG_Z);
         assert!((s.value - 2.0 * (-1.5f32).exp()).abs() < 1e-6);
+    }
+
+    /// The roulette's expectation is the exact connection: at depths where the exit ray
+    /// is cut short (no exit within ln(1/T_f)/σt) and where only the attenuation plays
+    /// (T < T_f within the cut-off), the mean of many connections matches e^(−σt z)
+    /// within 4 standard errors, and depths with T ≥ T_f are exact, draw by draw.
+    #[test]
+    fn shadow_roulette_is_unbiased() {
+        let lights = Lights {
+            lights: vec![Light::Directional {
+                direction: Vec3::NEG_Z,
+                irradiance: [1.0; 3],
+            }],
+            occluders: vec![],
+        };
+        let medium = Medium::new(0.1, 9.9, 0.0, 1.0).unwrap(); // σt = 10
+        let roulette = ShadowRoulette::new(1e-2).unwrap(); // cut-off ln(100)/10 ≈ 0.46
+        let mut rng = sss_kernel::rng::stream(7, 0);
+        for depth in [0.3_f32, 0.45, 0.5, 0.8] {
+            let exact = (-10.0_f64 * f64::from(depth)).exp();
+            let n = 200_000;
+            let (mut sum, mut sum2) = (0.0_f64, 0.0_f64);
+            let (mut lo, mut hi) = (f64::INFINITY, 0.0_f64);
+            for _ in 0..n {
+                let v = lights
+                    .connect(
+                        &HalfSpace,
+                        &medium,
+                        &lights.lights[0],
+                        Vec3::new(0.0, 0.0, -depth),
+                        0,
+                        &roulette,
+                        &mut rng,
+                    )
+                    .map_or(0.0, |s| f64::from(s.value));
+                sum += v;
+                sum2 += v * v;
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+            let mean = sum / f64::from(n);
+            let se = ((sum2 / f64::from(n) - mean * mean).max(0.0) / f64::from(n)).sqrt();
+            if exact >= 1e-2 {
+                assert_eq!(lo, hi, "depth {depth}: T ≥ T_f must not play roulette");
+                assert!((mean - exact).abs() < 1e-6 * exact, "depth {depth}: {mean}");
+            } else {
+                assert!(se > 0.0, "depth {depth}: the roulette must play");
+                assert!(
+                    (mean - exact).abs() < 4.0 * se,
+                    "depth {depth}: mean {mean} vs exact {exact} (se {se})"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn shadow_roulette_floor_is_validated() {
+        assert!(ShadowRoulette::new(0.0).is_some());
+        assert!(ShadowRoulette::new(0.5).is_some());
+        assert!(ShadowRoulette::new(1.0).is_none());
+        assert!(ShadowRoulette::new(-1e-3).is_none());
+        assert!(ShadowRoulette::new(f32::NAN).is_none());
+        let medium = Medium::new(0.1, 9.9, 0.0, 1.0).unwrap();
+        assert_eq!(ShadowRoulette::OFF.cutoff(&medium), f32::INFINITY);
+        let cut = ShadowRoulette::default().cutoff(&medium);
+        assert!((cut - 1e3_f32.ln() / 10.0).abs() < 1e-6, "{cut}");
+        let refractive = Medium::new(0.1, 9.9, 0.0, 1.3).unwrap();
+        assert_eq!(ShadowRoulette::default().cutoff(&refractive), f32::INFINITY);
     }
 
     #[test]

@@ -40,7 +40,7 @@ use sss_kernel::hybrid::SourcePlacement;
 pub use camera::{Camera, Projection};
 pub use film::{Film, PASS_SPP};
 pub use geometry::{Geometry, SceneSurface};
-pub use light::{Gloss, Light, Lights, Occluder};
+pub use light::{Gloss, Light, Lights, Occluder, ShadowRoulette};
 pub use material::Material;
 
 use film::{pass_count, pass_samples};
@@ -97,6 +97,9 @@ pub struct RenderSettings {
     pub seed: u64,
     /// The most scattering events per eye path.
     pub max_events: u32,
+    /// Russian roulette on the light connections' shadow rays (unbiased; see
+    /// [`light`]'s "Shadow-ray roulette").
+    pub shadow_roulette: ShadowRoulette,
 }
 
 impl Default for RenderSettings {
@@ -106,6 +109,7 @@ impl Default for RenderSettings {
             spp: 16,
             seed: 1,
             max_events: 100_000,
+            shadow_roulette: ShadowRoulette::default(),
         }
     }
 }
