@@ -471,7 +471,7 @@ impl ShadowRoulette {
     /// The roulette with floor `floor`; `None` unless 0 ≤ floor < 1.
     #[must_use]
     pub fn new(floor: f32) -> Option<Self> {
-        (floor >= 0.0 && floor < 1.0).then_some(Self { floor })
+        (0.0..1.0).contains(&floor).then_some(Self { floor })
     }
 
     /// The exit ray's cut-off length ln(1/T_f)/σt in `medium` (module docs), or +∞ when
