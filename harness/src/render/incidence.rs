@@ -103,12 +103,12 @@ impl IncidenceSampler {
         let xi_hit = unit_f32(rng);
 
         let [n, t, b] = axes(normal);
-        let (axis, vx, vy) = if xi_axis < 0.5 {
-            (n, t, b)
+        let (chosen, axis, vx, vy) = if xi_axis < 0.5 {
+            (0, n, t, b)
         } else if xi_axis < 0.75 {
-            (t, b, n)
+            (1, t, b, n)
         } else {
-            (b, n, t)
+            (2, b, n, t)
         };
         let r_max = profile_reach(profile);
         let r = f64::from(profile.sample_radius(xi_term, xi_radius).radius);
@@ -130,7 +130,15 @@ impl IncidenceSampler {
         let count = self.hits.len();
         let k = ((xi_hit * count as f32) as usize).min(count - 1);
         let x_i = self.hits[k];
-        let pdf = self.pdf(geometry, centre, normal, profile, &x_i);
+        // The chosen axis's probe passes through x_i: its count is N_a, no recount.
+        let pdf = self.density(
+            geometry,
+            centre,
+            normal,
+            profile,
+            &x_i,
+            Some((chosen, count)),
+        );
         if !(pdf > 0.0 && pdf.is_finite()) {
             return None;
         }
@@ -151,10 +159,24 @@ impl IncidenceSampler {
         profile: &DipolePair,
         x_i: &SurfacePoint,
     ) -> f64 {
+        self.density(geometry, centre, normal, profile, x_i, None)
+    }
+
+    /// [`Self::pdf`], with the hit count of one axis already known (`(axis, N_a)`, axis
+    /// 0 = normal, 1 = tangent, 2 = bitangent) so that its probe is not cast again.
+    fn density<G: Geometry + ?Sized>(
+        &mut self,
+        geometry: &G,
+        centre: Vec3,
+        normal: Vec3,
+        profile: &DipolePair,
+        x_i: &SurfacePoint,
+        known: Option<(usize, usize)>,
+    ) -> f64 {
         let r_max = profile_reach(profile);
         let d = x_i.point - centre;
         let mut pdf = 0.0;
-        for (axis, p_axis) in axes(normal).into_iter().zip(AXIS_PROBABILITY) {
+        for (index, (axis, p_axis)) in axes(normal).into_iter().zip(AXIS_PROBABILITY).enumerate() {
             let cos = f64::from(x_i.normal.dot(axis).abs());
             if cos == 0.0 {
                 continue;
@@ -165,10 +187,15 @@ impl IncidenceSampler {
             if !(r < r_max) {
                 continue;
             }
-            let half = libm::sqrt(r_max * r_max - r * r) as f32;
-            self.recount.clear();
-            geometry.probe(disc + axis * half, disc - axis * half, &mut self.recount);
-            let hits = self.recount.len().max(1) as f64;
+            let hits = match known {
+                Some((k, count)) if k == index => count.max(1) as f64,
+                _ => {
+                    let half = libm::sqrt(r_max * r_max - r * r) as f32;
+                    self.recount.clear();
+                    geometry.probe(disc + axis * half, disc - axis * half, &mut self.recount);
+                    self.recount.len().max(1) as f64
+                }
+            };
             pdf += p_axis * profile.area_pdf(r) * cos / hits;
         }
         pdf
