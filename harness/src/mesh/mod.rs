@@ -16,6 +16,7 @@
 
 pub mod builtin;
 pub mod bvh;
+pub mod distance_grid;
 pub mod kdtree;
 mod obj;
 mod off;
@@ -28,6 +29,7 @@ use std::path::Path;
 use sss_kernel::Vec3;
 
 pub use bvh::{Bvh, ClosestPoint, Facing, Hit, MeshSurface};
+pub use distance_grid::DistanceGrid;
 pub use kdtree::{KdSurface, VertexKdTree};
 pub use validate::Validation;
 

@@ -9,6 +9,13 @@
 //!   the incidence sampler);
 //! * `occluded`: the BVH's any-hit query from a point offset along the normal.
 //!
+//! The kernel's two hot queries first ask a [`DistanceGrid`] (a proven lower bound D(p)
+//! on the distance to the surface): a segment from p no longer than D(p) cannot leave
+//! the medium (`intersect` returns `None`) and a ball of radius below D(p) is free
+//! (`ball_is_free` returns `true`). Only otherwise is the BVH asked, so the answers are
+//! the BVH's, bit for bit; deep inside a thick medium most free flights, switch tests and
+//! cut-off shadow rays are answered without a traversal.
+//!
 //! Normals are the triangles' flat outward normals.
 
 // NaN handling is deliberate: `!(x > 0.0)` is true for NaN.
@@ -20,7 +27,7 @@ use sss_kernel::geometry::{Surface, SurfacePoint};
 use sss_kernel::Vec3;
 
 use super::geometry::{Geometry, SceneSurface};
-use crate::mesh::{Facing, Mesh, MeshSurface};
+use crate::mesh::{distance_grid, DistanceGrid, Facing, Mesh, MeshSurface};
 
 /// The most crossings one probe collects (a probe segment through a closed mesh crosses
 /// it an even number of times; real meshes seldom exceed a handful).
@@ -32,6 +39,9 @@ pub struct MeshGeometry {
     surface: MeshSurface,
     /// The offset for restarted and shadow queries (≥ the exit tolerance).
     offset: f32,
+    /// Lower bounds on the distance to the surface (module docs); `None` asks the BVH
+    /// every time.
+    grid: Option<Arc<DistanceGrid>>,
 }
 
 impl MeshGeometry {
@@ -41,14 +51,47 @@ impl MeshGeometry {
         Self::from_surface(MeshSurface::new(mesh))
     }
 
-    /// Wraps an existing [`MeshSurface`].
+    /// Wraps an existing [`MeshSurface`], with a [`DistanceGrid`] of
+    /// [`distance_grid::DEFAULT_NODES`] nodes.
     #[must_use]
     pub fn from_surface(surface: MeshSurface) -> Self {
+        let grid = DistanceGrid::new(surface.bvh(), distance_grid::DEFAULT_NODES).map(Arc::new);
+        Self::with_grid(surface, grid)
+    }
+
+    /// Wraps an existing [`MeshSurface`] that asks its BVH every time (no grid): the
+    /// reference that the grid's answers are tested against.
+    #[must_use]
+    pub fn without_grid(surface: MeshSurface) -> Self {
+        Self::with_grid(surface, None)
+    }
+
+    fn with_grid(surface: MeshSurface, grid: Option<Arc<DistanceGrid>>) -> Self {
         let diagonal = surface.bvh().bounds().diagonal();
         let offset = (surface.tolerance() * 4.0)
             .max(1e-5 * diagonal)
             .max(f32::MIN_POSITIVE);
-        Self { surface, offset }
+        Self {
+            surface,
+            offset,
+            grid,
+        }
+    }
+
+    /// The lower bound on the distance from `p` to the surface (0 without a grid).
+    #[must_use]
+    pub fn free_radius(&self, p: Vec3) -> f32 {
+        self.grid.as_ref().map_or(0.0, |g| g.lower_bound(p))
+    }
+
+    /// Whether the grid proves every point within `r` of `p` inside the medium's open
+    /// interior or exterior (no surface within r); `false` without a grid.
+    #[inline]
+    fn proven_free(&self, p: Vec3, r: f32) -> bool {
+        match &self.grid {
+            Some(g) => g.exceeds(p, r),
+            None => false,
+        }
     }
 
     /// The mesh surface (and its BVH).
@@ -66,10 +109,17 @@ impl MeshGeometry {
 
 impl Surface for MeshGeometry {
     fn intersect(&self, origin: Vec3, direction: Vec3, t_max: f32) -> Option<SurfacePoint> {
+        // A unit direction moves at most t_max: inside the free ball.
+        if self.proven_free(origin, t_max) && direction.length_squared() <= 1.0 + 1e-5 {
+            return None;
+        }
         self.surface.intersect(origin, direction, t_max)
     }
 
     fn ball_is_free(&self, point: Vec3, radius: f32) -> bool {
+        if radius >= 0.0 && self.proven_free(point, radius) {
+            return true;
+        }
         self.surface.ball_is_free(point, radius)
     }
 
@@ -129,5 +179,55 @@ impl Geometry for MeshGeometry {
         self.surface
             .bvh()
             .any_hit(start, d / length, 0.0, length, Facing::Both)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::builtin;
+    use sss_kernel::rng::{stream, unit_f32};
+
+    fn unit(rng: &mut sss_kernel::rng::Stream) -> Vec3 {
+        let z = 1.0 - 2.0 * unit_f32(rng);
+        let phi = std::f32::consts::TAU * unit_f32(rng);
+        let s = (1.0 - z * z).max(0.0).sqrt();
+        Vec3::new(s * phi.cos(), s * phi.sin(), z)
+    }
+
+    /// With and without the distance grid, the kernel's queries give the same answers
+    /// bit for bit, from points inside, near and outside the mesh, for segment lengths
+    /// and ball radii from a thousandth of the diagonal to the whole of it; and the grid
+    /// does answer a good share of them itself.
+    #[test]
+    fn the_grid_changes_no_answer() {
+        let mesh = builtin::bunny();
+        let with = MeshGeometry::new(&mesh);
+        let without = MeshGeometry::without_grid(MeshSurface::new(&mesh));
+        let b = with.surface().bvh().bounds();
+        let diagonal = b.diagonal();
+        let mut rng = stream(11, 0);
+        let mut answered = 0;
+        let n = 30_000;
+        for _ in 0..n {
+            let t = Vec3::new(unit_f32(&mut rng), unit_f32(&mut rng), unit_f32(&mut rng));
+            let p = b.min - b.extent() * 0.05 + b.extent() * 1.1 * t;
+            let d = unit(&mut rng);
+            let length = diagonal * 1e-3 * 1e3_f32.powf(unit_f32(&mut rng));
+            if length < with.free_radius(p) {
+                answered += 1;
+            }
+            assert_eq!(
+                with.intersect(p, d, length),
+                without.intersect(p, d, length),
+                "intersect from {p} along {d} to {length}"
+            );
+            assert_eq!(
+                with.ball_is_free(p, length),
+                without.ball_is_free(p, length),
+                "ball at {p} of radius {length}"
+            );
+        }
+        assert!(answered > n / 10, "{answered} of {n}");
     }
 }
