@@ -13,6 +13,9 @@
 //! answers those at once and asks the BVH only otherwise, so the answers are the BVH's
 //! own, bit for bit.
 
+// NaN handling is deliberate: `!(x > 0.0)` is true for NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use rayon::prelude::*;
 use sss_kernel::Vec3;
 
