@@ -35,7 +35,9 @@
 //!                             #   path = "out/meshes/bunny.obj" (OBJ/PLY/OFF, relative to
 //!                             #   the working directory) or builtin = "bunny"; scale
 //!                             #   (about the origin, default 1), translate = [x, y, z],
-//!                             #   normals = "flat"
+//!                             #   normals = "flat", distance = "exact" (the BVH's
+//!                             #   exact core test and closest point) or "vertices"
+//!                             #   (the paper's nearest-vertex k-d tree, for comparison)
 //!
 //! [material]
 //! preset = "marble"           # Jensen et al. 2001 (mm⁻¹, η = 1.3, g = 0), or give
@@ -191,6 +193,7 @@ enum SurfaceFile {
         translate: [f64; 3],
         #[serde(default = "default_normals")]
         normals: String,
+        distance: Option<String>,
     },
 }
 
@@ -499,6 +502,7 @@ fn build(name: &str, file: SceneFile) -> Result<Scene, String> {
             scale,
             translate,
             normals,
+            distance,
         } => mesh_surface(
             name,
             path.as_deref(),
@@ -506,6 +510,7 @@ fn build(name: &str, file: SceneFile) -> Result<Scene, String> {
             scale,
             translate,
             &normals,
+            distance.as_deref().unwrap_or("exact"),
         )?,
     };
 
@@ -531,7 +536,20 @@ fn mesh_surface(
     scale: f64,
     translate: [f64; 3],
     normals: &str,
+    distance: &str,
 ) -> Result<SceneSurface, String> {
+    let nearest_vertex = match distance {
+        "exact" => false,
+        "vertices" => true,
+        other => {
+            return Err(bad(
+                name,
+                format!(
+                    "invalid surface distance = \"{other}\": expected \"exact\" or \"vertices\""
+                ),
+            ))
+        }
+    };
     if normals != "flat" {
         return Err(bad(
             name,
@@ -568,7 +586,12 @@ fn mesh_surface(
         }
     };
     mesh.transform(scale as f32, translation);
-    Ok(MeshGeometry::new(&mesh).into_scene_surface())
+    let geometry = if nearest_vertex {
+        MeshGeometry::with_vertex_distance(&mesh)
+    } else {
+        MeshGeometry::new(&mesh)
+    };
+    Ok(geometry.into_scene_surface())
 }
 
 fn material(name: &str, m: &MaterialFile) -> Result<Material, String> {

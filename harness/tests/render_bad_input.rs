@@ -87,6 +87,14 @@ fn invalid_scenes_are_one_line_errors() {
             "eta",
         ),
         (
+            "distance.toml",
+            GOOD.replace(
+                "kind = \"halfspace\"",
+                "kind = \"mesh\"\nbuiltin = \"bunny\"\ndistance = \"octree\"",
+            ),
+            "invalid surface distance = \"octree\": expected \"exact\" or \"vertices\"",
+        ),
+        (
             "roulette.toml",
             GOOD.replace("spp = 1", "spp = 1\nshadow_roulette = 1.5"),
             "invalid shadow_roulette = 1.5: expected a number in [0, 1)",

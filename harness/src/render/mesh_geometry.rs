@@ -27,7 +27,7 @@ use sss_kernel::geometry::{Surface, SurfacePoint};
 use sss_kernel::Vec3;
 
 use super::geometry::{Geometry, SceneSurface};
-use crate::mesh::{distance_grid, DistanceGrid, Facing, Mesh, MeshSurface};
+use crate::mesh::{distance_grid, DistanceGrid, Facing, Mesh, MeshSurface, VertexKdTree};
 
 /// The most crossings one probe collects (a probe segment through a closed mesh crosses
 /// it an even number of times; real meshes seldom exceed a handful).
@@ -42,6 +42,9 @@ pub struct MeshGeometry {
     /// Lower bounds on the distance to the surface (module docs); `None` asks the BVH
     /// every time.
     grid: Option<Arc<DistanceGrid>>,
+    /// The paper's nearest-vertex k-d tree: when present it answers the core test and the
+    /// closest point instead of the BVH (SPEC §6, "Surface distance"; for comparison).
+    vertices: Option<Arc<VertexKdTree>>,
 }
 
 impl MeshGeometry {
@@ -66,6 +69,17 @@ impl MeshGeometry {
         Self::with_grid(surface, None)
     }
 
+    /// Like [`Self::new`], but the core test and the closest point use the distance to the
+    /// nearest mesh vertex (the paper's k-d tree) instead of the exact surface distance.
+    /// A grid-proven free ball is free by that test too (every vertex lies on the
+    /// surface), so the grid still answers first.
+    #[must_use]
+    pub fn with_vertex_distance(mesh: &Mesh) -> Self {
+        let mut g = Self::new(mesh);
+        g.vertices = Some(Arc::new(VertexKdTree::new(mesh)));
+        g
+    }
+
     fn with_grid(surface: MeshSurface, grid: Option<Arc<DistanceGrid>>) -> Self {
         let diagonal = surface.bvh().bounds().diagonal();
         let offset = (surface.tolerance() * 4.0)
@@ -75,6 +89,7 @@ impl MeshGeometry {
             surface,
             offset,
             grid,
+            vertices: None,
         }
     }
 
@@ -120,11 +135,17 @@ impl Surface for MeshGeometry {
         if radius >= 0.0 && self.proven_free(point, radius) {
             return true;
         }
-        self.surface.ball_is_free(point, radius)
+        match &self.vertices {
+            Some(v) => v.ball_is_free(point, radius),
+            None => self.surface.ball_is_free(point, radius),
+        }
     }
 
     fn closest_point(&self, point: Vec3) -> SurfacePoint {
-        self.surface.closest_point(point)
+        match self.vertices.as_ref().and_then(|v| v.nearest(point)) {
+            Some(nearest) => nearest,
+            None => self.surface.closest_point(point),
+        }
     }
 }
 
@@ -229,5 +250,33 @@ mod tests {
             );
         }
         assert!(answered > n / 10, "{answered} of {n}");
+    }
+
+    /// With the paper's k-d tree, the core test and the closest point are the nearest
+    /// vertex's, whether or not the grid answers first.
+    #[test]
+    fn the_vertex_option_answers_by_the_nearest_vertex() {
+        let mesh = builtin::bunny();
+        let geometry = MeshGeometry::with_vertex_distance(&mesh);
+        let tree = VertexKdTree::new(&mesh);
+        let b = geometry.surface().bvh().bounds();
+        let mut rng = stream(12, 0);
+        let mut differs = 0;
+        for _ in 0..5_000 {
+            let t = Vec3::new(unit_f32(&mut rng), unit_f32(&mut rng), unit_f32(&mut rng));
+            let p = b.min + b.extent() * t;
+            let r = b.diagonal() * 0.1 * unit_f32(&mut rng);
+            assert_eq!(
+                geometry.ball_is_free(p, r),
+                tree.ball_is_free(p, r),
+                "{p} {r}"
+            );
+            assert_eq!(geometry.closest_point(p), tree.nearest(p).unwrap());
+            if geometry.ball_is_free(p, r) != geometry.surface().ball_is_free(p, r) {
+                differs += 1;
+            }
+        }
+        // The approximation is visible: some balls touch a triangle but no vertex.
+        assert!(differs > 0);
     }
 }
