@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# K independent renders of one scene by our pure MC (seeds 1..K) and by Mitsuba 3's volpath
+# (seeds 1..K) on the same machine, interleaved (ours seed s, then Mitsuba seed s) so that
+# the load of a shared machine falls on both alike, into out/mitsuba/TAG-*.
+# Usage (repository root): run-anchor.sh SCENE.toml TAG SPP_OURS SPP_MITSUBA K [anchor.py args...]
+set -euo pipefail
+scene=$1 tag=$2 spp_ours=$3 spp_mi=$4 k=$5
+shift 5
+out=out/mitsuba
+mkdir -p "$out"
+: "${SSS:=./target/release/sss}"
+: > "$out/$tag-ours-runs.jsonl"
+: > "$out/$tag-mi-runs.jsonl"
+for s in $(seq 1 "$k"); do
+  "$SSS" render "$scene" --method mc --spp "$spp_ours" --seed "$s" --threads 2 \
+    --out "$out/$tag-ours-s$s.exr" --json --quiet | tee -a "$out/$tag-ours-runs.jsonl"
+  python3 harness/scripts/mitsuba/anchor.py "$scene" --spp "$spp_mi" --runs 1 --seed "$s" \
+    --threads 2 --out-dir "$out" --tag "$tag" "$@"
+done
