@@ -190,10 +190,12 @@ def main():
             sys.exit("anchor.py: --spp must be a multiple of --pass-spp")
         npass = args.spp // pass_spp
         t0 = time.perf_counter()
+        c0 = time.process_time()
         d = scene_dict(sc, mi, os.getcwd(), seed, pass_spp, rr_depth=rr,
                        mesh_override=args.mesh, resolution=args.resolution)
         scene = mi.load_dict(d)
         t_load = time.perf_counter() - t0
+        c_load = time.process_time() - c0
         acc = None
         for p in range(npass):
             # Distinct seeds per pass and run: seed * 1_000_003 + p never collides for
@@ -203,10 +205,12 @@ def main():
             acc = arr if acc is None else acc + arr
         img = (acc / npass).astype(np.float32)
         seconds = time.perf_counter() - t0
+        cpu = time.process_time() - c0
         path = os.path.join(args.out_dir, f"{stem}-mi-s{seed}.exr")
         mi.Bitmap(img).write(path)
         rec = {"scene": args.scene, "seed": seed, "spp": args.spp, "seconds": seconds,
-               "load_seconds": t_load, "mean": float(img[..., 0].mean()), "exr": path,
+               "load_seconds": t_load,
+               "cpu_seconds": cpu, "load_cpu_seconds": c_load, "mean": float(img[..., 0].mean()), "exr": path,
                "variant": args.variant, "threads": args.threads, "mitsuba": mi.__version__,
                "rr_depth": rr if rr is not None else "default (5)",
                "pass_spp": pass_spp, "loadavg": os.getloadavg()[0]}

@@ -86,6 +86,12 @@ def main():
     t_a = np.array([r["seconds"] for r in ours_runs])
     t_b = np.array([r["seconds"] - r["load_seconds"] for r in mi_meta["runs"]])
     spp_a, spp_b = ours_runs[0]["spp"], mi_meta["spp"]
+    # CPU seconds (user + system, all threads; recorded by run-anchor.sh), halved: the
+    # wall time of 2 threads on 2 otherwise idle cores, robust to a shared machine's load.
+    have_cpu = all("cpu_seconds" in r for r in ours_runs + mi_meta["runs"])
+    if have_cpu:
+        c_a = np.array([r["cpu_seconds"] for r in ours_runs]) / 2
+        c_b = np.array([r["cpu_seconds"] - r["load_cpu_seconds"] for r in mi_meta["runs"]]) / 2
 
     ma, mb = a.mean(0), b.mean(0)
     va, vb = a.var(0, ddof=1), b.var(0, ddof=1)
@@ -137,6 +143,10 @@ def main():
     targets = (0.05, 0.02, 0.01)
     tt_a = {e: tr_a * (rel_a / e) ** 2 for e in targets}
     tt_b = {e: tr_b * (rel_b / e) ** 2 for e in targets}
+    if have_cpu:
+        tc_a, tc_b = float(c_a.mean()), float(c_b.mean())
+        ttc_a = {e: tc_a * (rel_a / e) ** 2 for e in targets}
+        ttc_b = {e: tc_b * (rel_b / e) ** 2 for e in targets}
 
     out = {
         "tag": tag,
@@ -158,6 +168,12 @@ def main():
                                 "mitsuba": {str(e): v for e, v in tt_b.items()}},
         "mitsuba_over_ours_time_to_equal_error": tt_b[0.01] / tt_a[0.01],
     }
+    if have_cpu:
+        out["cpu_half_seconds_per_run"] = {"ours": c_a.tolist(), "mitsuba": c_b.tolist()}
+        out["cpu_half_seconds_to_rel_rmse"] = {
+            "ours": {str(e): v for e, v in ttc_a.items()},
+            "mitsuba": {str(e): v for e, v in ttc_b.items()}}
+        out["mitsuba_over_ours_cpu_to_equal_error"] = ttc_b[0.01] / ttc_a[0.01]
     with open(os.path.join(d, f"{tag}-compare.json"), "w") as f:
         json.dump(out, f, indent=1)
     # z map for inspection
@@ -200,7 +216,17 @@ def main():
              " | ".join(f"{tt_a[e]:.1f} s" for e in targets) + " |")
     L.append(f"| Mitsuba | {rel_b:.4f} | {tr_b:.2f} | " +
              " | ".join(f"{tt_b[e]:.1f} s" for e in targets) + " |")
-    L.append(f"\nMitsuba / ours time to equal error: {tt_b[0.01] / tt_a[0.01]:.2f}\n")
+    L.append(f"\nMitsuba / ours time to equal error (wall): {tt_b[0.01] / tt_a[0.01]:.2f}\n")
+    L.append(f"Wall seconds per run, ours: {', '.join(f'{x:.1f}' for x in t_a)}; "
+             f"Mitsuba: {', '.join(f'{x:.1f}' for x in t_b)}\n")
+    if have_cpu:
+        L.append("By CPU time / 2 (user + system of all threads, halved: 2 threads on 2 idle "
+                 "cores; robust to the load of a shared machine):\n")
+        L.append("| renderer | CPU/2 s per run | to 5 % | to 2 % | to 1 % |")
+        L.append("|---|---|---|---|---|")
+        L.append(f"| ours | {tc_a:.2f} | " + " | ".join(f"{ttc_a[e]:.1f} s" for e in targets) + " |")
+        L.append(f"| Mitsuba | {tc_b:.2f} | " + " | ".join(f"{ttc_b[e]:.1f} s" for e in targets) + " |")
+        L.append(f"\nMitsuba / ours CPU to equal error: {ttc_b[0.01] / ttc_a[0.01]:.2f}\n")
     md = "\n".join(L)
     with open(os.path.join(d, f"{tag}-compare.md"), "w") as f:
         f.write(md)

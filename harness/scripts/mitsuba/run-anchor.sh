@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # K independent renders of one scene by our pure MC (seeds 1..K) and by Mitsuba 3's volpath
 # (seeds 1..K) on the same machine, interleaved (ours seed s, then Mitsuba seed s) so that
-# the load of a shared machine falls on both alike, into out/mitsuba/TAG-*.
+# the load of a shared machine falls on both alike, into out/mitsuba/TAG-*. Each run's
+# wall time and CPU time (user + system, all threads) are recorded.
 # Usage (repository root): run-anchor.sh SCENE.toml TAG SPP_OURS SPP_MITSUBA K [anchor.py args...]
 set -euo pipefail
 scene=$1 tag=$2 spp_ours=$3 spp_mi=$4 k=$5
@@ -12,8 +13,13 @@ mkdir -p "$out"
 : > "$out/$tag-ours-runs.jsonl"
 : > "$out/$tag-mi-runs.jsonl"
 for s in $(seq 1 "$k"); do
-  "$SSS" render "$scene" --method mc --spp "$spp_ours" --seed "$s" --threads 2 \
-    --out "$out/$tag-ours-s$s.exr" --json --quiet | tee -a "$out/$tag-ours-runs.jsonl"
+  json=$(/usr/bin/time -f '%U %S' -o "$out/.cpu" "$SSS" render "$scene" --method mc \
+    --spp "$spp_ours" --seed "$s" --threads 2 --out "$out/$tag-ours-s$s.exr" --json --quiet)
+  cpu=$(awk '{print $1 + $2}' "$out/.cpu")
+  load=$(cut -d' ' -f1 /proc/loadavg)
+  # The report's JSON with the process's CPU seconds and the load average added.
+  echo "${json%\}},\"cpu_seconds\":$cpu,\"loadavg\":$load}" | tee -a "$out/$tag-ours-runs.jsonl"
   python3 harness/scripts/mitsuba/anchor.py "$scene" --spp "$spp_mi" --runs 1 --seed "$s" \
     --threads 2 --out-dir "$out" --tag "$tag" "$@"
 done
+rm -f "$out/.cpu"
