@@ -6,8 +6,8 @@ renders K independent runs (seeds seed0 .. seed0+K-1) at a given spp, recording 
 time of each; writes one EXR per run and a JSON of the timings to the output directory.
 
 Supported subset of our scene format: a pinhole camera, point lights, a mesh surface
-(OBJ path, or `builtin = "bunny"`, exported through `sss export-mesh`-free means: see
---mesh) with flat normals, a homogeneous isotropic material with eta = 1 and no gloss.
+(an OBJ or PLY `path`; a `builtin` mesh needs --mesh FILE with an export of it) with flat
+normals, a homogeneous isotropic material (g = 0) with eta = 1 and no gloss.
 Anything else is refused, so that the two renderers never silently render different
 scenes.
 
