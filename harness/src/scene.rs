@@ -53,6 +53,9 @@
 //! max_events = 100000
 //! shadow_roulette = 1e-3      # transmittance floor of the shadow rays' (unbiased)
 //!                             #   Russian roulette; 0 = exact connections
+//! transport = "exact"         # at eta = 1: light through the medium is attenuated and
+//!                             #   paths that leave it may re-enter; "straight": the
+//!                             #   medium blocks light, a path that leaves ends
 //! ```
 //!
 //! A preset's σ are per millimetre; `mm_per_unit` (default 1) is the length of one scene
@@ -74,7 +77,7 @@ use crate::render::material::{preset, preset_names, PRESET_ETA};
 use crate::render::mesh_geometry::MeshGeometry;
 use crate::render::{
     Camera, Gloss, Light, Lights, Material, Occluder, Projection, RenderMethod, RenderSettings,
-    Scene, ShadowRoulette, SingleScatter,
+    Scene, ShadowRoulette, SingleScatter, Transport,
 };
 
 /// The largest accepted image side in pixels.
@@ -233,6 +236,7 @@ struct RenderFile {
     seed: Option<u64>,
     max_events: Option<u32>,
     shadow_roulette: Option<f64>,
+    transport: Option<String>,
 }
 
 /// A one-line error with the file's name in front.
@@ -516,14 +520,21 @@ fn build(name: &str, file: SceneFile) -> Result<Scene, String> {
 
     let material = material(name, &file.material)?;
     let settings = settings(name, &file.render)?;
-    Ok(Scene {
+    let transport = settings.transport;
+    let mut scene = Scene {
         name: name.to_string(),
         camera,
-        lights: Lights { lights, occluders },
+        lights: Lights {
+            lights,
+            occluders,
+            through_medium: None,
+        },
         surface,
         material,
         settings,
-    })
+    };
+    scene.set_transport(transport);
+    Ok(scene)
 }
 
 /// `kind = "mesh"`: a mesh file (OBJ/PLY/OFF, a relative path from the working
@@ -729,6 +740,20 @@ pub fn shadow_roulette(floor: f64) -> Result<ShadowRoulette, String> {
         .ok_or_else(|| format!("invalid shadow_roulette = {floor}: expected a number in [0, 1)"))
 }
 
+/// The transport named `name`.
+///
+/// # Errors
+/// `unknown transport "X": expected exact or straight`.
+pub fn transport(name: &str) -> Result<Transport, String> {
+    match name {
+        "exact" => Ok(Transport::Exact),
+        "straight" => Ok(Transport::Straight),
+        other => Err(format!(
+            "unknown transport \"{other}\": expected exact or straight"
+        )),
+    }
+}
+
 fn settings(name: &str, r: &RenderFile) -> Result<RenderSettings, String> {
     let d = RenderSettings::default();
     let method = method_from_names(
@@ -754,12 +779,17 @@ fn settings(name: &str, r: &RenderFile) -> Result<RenderSettings, String> {
         None => d.shadow_roulette,
         Some(floor) => shadow_roulette(floor).map_err(|e| bad(name, e))?,
     };
+    let transport = match r.transport.as_deref() {
+        None => d.transport,
+        Some(t) => transport(t).map_err(|e| bad(name, e))?,
+    };
     Ok(RenderSettings {
         method,
         spp,
         seed: r.seed.unwrap_or(d.seed),
         max_events,
         shadow_roulette,
+        transport,
     })
 }
 

@@ -33,6 +33,7 @@ fn probe_handoff_on_a_plane_matches_the_planar_handoff() {
             normal: Vec3::Z,
             inward: Vec3::NEG_X,
         }],
+        through_medium: None,
     };
     let n = 200_000u64;
     for (k, (x, depth)) in [(-1.0f32, 1.0f32), (0.3, 2.5), (1.5, 0.7)]

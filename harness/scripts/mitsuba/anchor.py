@@ -131,7 +131,10 @@ def scene_dict(sc, mi, scene_dir, seed, spp, rr_depth=1000, mesh_override=None,
         "type": mesh_type,
         "filename": os.path.abspath(mesh_path),
         "face_normals": True,
-        "to_world": mi.ScalarTransform4f().scale(float(surf.get("scale", 1.0))),
+        # Ours: scaled about the origin, then translated.
+        "to_world": mi.ScalarTransform4f()
+        .translate([float(x) for x in surf.get("translate", [0.0, 0.0, 0.0])])
+        .scale(float(surf.get("scale", 1.0))),
         "bsdf": {"type": "null"},
         "interior": medium,
     }

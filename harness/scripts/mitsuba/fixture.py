@@ -32,6 +32,8 @@ def main():
     ap.add_argument("--variant", default="llvm_ad_rgb")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--rr-depth", type=int, default=1000)
+    ap.add_argument("--mesh", default=None,
+                    help="an OBJ export of a builtin mesh (see export_builtin.py)")
     args = ap.parse_args()
 
     if "DRJIT_LIBLLVM_PATH" not in os.environ and os.path.exists(anchor.LLVM19):
@@ -47,7 +49,7 @@ def main():
     t0 = time.perf_counter()
     for k in range(args.runs):
         d = anchor.scene_dict(sc, mi, os.getcwd(), k + 1, args.spp, rr_depth=args.rr_depth,
-                              resolution=args.resolution)
+                              mesh_override=args.mesh, resolution=args.resolution)
         scene = mi.load_dict(d)
         img = mi.render(scene, spp=args.spp, seed=k + 1)
         runs.append(np.array(img, dtype=np.float64)[..., 0])

@@ -80,6 +80,11 @@ pub struct RenderArgs {
     /// scene's, else 0.001; 0 = exact connections). Unbiased either way.
     #[arg(long, value_name = "FLOOR", allow_negative_numbers = true)]
     pub shadow_roulette: Option<f64>,
+    /// Transport of light and paths that meet the medium again: exact (at η = 1: through
+    /// the medium, attenuated; paths re-enter) or straight (the medium blocks; exits end)
+    /// (default: the scene's, else exact).
+    #[arg(long, value_name = "TRANSPORT")]
+    pub transport: Option<String>,
     /// Worker threads (default: one per core). The image does not depend on it.
     #[arg(long, allow_negative_numbers = true)]
     pub threads: Option<usize>,
@@ -295,6 +300,10 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     if let Some(m) = args.max_events {
         super::at_least_one("max-events", u64::from(m))?;
         scene.settings.max_events = m;
+    }
+    if let Some(t) = &args.transport {
+        let t = crate::scene::transport(t).map_err(CliError::Input)?;
+        scene.set_transport(t);
     }
     if let Some(floor) = args.shadow_roulette {
         scene.settings.shadow_roulette =

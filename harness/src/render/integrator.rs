@@ -199,23 +199,68 @@ fn walk<G: Geometry + ?Sized>(
         channel,
         sampler,
     };
-    let summary = eye_walk(
-        medium,
-        geometry,
-        &config,
-        start,
-        &mut connection,
-        &mut handoff,
-        &mut (),
-        rng,
-    );
-    out.events += summary.walk.events;
-    match summary.walk.outcome {
-        Outcome::Switched => out.switched += 1,
-        Outcome::Truncated => out.truncated += 1,
-        _ => {}
+    // With exact transport at η = 1 a path that leaves the medium goes on in a straight
+    // line and may enter it again (module docs); the event bound covers all its parts.
+    let reenter = scene.follows_reentry();
+    let (mut directional, mut diffuse) = (0.0, 0.0);
+    let mut start = *start;
+    let mut events = 0_u32;
+    for _ in 0..MAX_REENTRIES {
+        let mut exit = ExitCapture::default();
+        let part = WalkConfig {
+            max_events: config.max_events.saturating_sub(events).max(1),
+            ..config
+        };
+        let summary = eye_walk(
+            medium,
+            geometry,
+            &part,
+            &start,
+            &mut connection,
+            &mut handoff,
+            &mut exit,
+            rng,
+        );
+        events = events.saturating_add(summary.walk.events);
+        directional += summary.directional;
+        diffuse += summary.diffuse;
+        match summary.walk.outcome {
+            Outcome::Switched => out.switched += 1,
+            Outcome::Truncated => out.truncated += 1,
+            _ => {}
+        }
+        if !(reenter && summary.walk.outcome == Outcome::Exited && events < config.max_events) {
+            break;
+        }
+        let Some((point, direction, weight)) = exit.last else {
+            break;
+        };
+        let Some(entry) = geometry.hit_from_outside(point, direction, f32::INFINITY) else {
+            break;
+        };
+        start = PathStart {
+            entry,
+            direction,
+            weight,
+        };
     }
-    (summary.directional, summary.diffuse)
+    out.events += events;
+    (directional, diffuse)
+}
+
+/// The most times one eye path re-enters the medium (exact transport).
+pub const MAX_REENTRIES: usize = 64;
+
+/// The last exit of a walk: point, outside direction, weight.
+#[derive(Default)]
+struct ExitCapture {
+    last: Option<(Vec3, Vec3, f32)>,
+}
+
+impl sss_kernel::walk::Tally for ExitCapture {
+    fn exit(&mut self, point: Vec3, direction: Vec3, weight: f32) {
+        self.last = Some((point, direction, weight));
+    }
 }
 
 /// Jensen et al. 2001: (S⁽¹⁾, S_d) for one channel (module docs).

@@ -36,6 +36,17 @@
 //! weight N; no ξ is drawn for a single light), while the irradiance at a surface point
 //! ([`Lights::irradiance`], the dipole's E(x_i)) and the gloss sum over all lights.
 //!
+//! ## Light through the medium
+//! At η = 1 the boundary neither bends nor reflects light, so the exact transport is
+//! known: a light ray that crosses another part of the medium on its way is attenuated by
+//! e^(−σt·L) over its length L inside, not blocked, and a path that leaves the medium
+//! goes on in a straight line and may enter it again (the integrator follows it). With
+//! [`Lights::through_medium`] set ([`super::Transport::Exact`], the default, when every
+//! channel has η = 1), [`Lights::transmission`] follows the ray through up to
+//! [`MAX_CROSSINGS`] crossings; otherwise (η ≠ 1, or [`super::Transport::Straight`]) the
+//! medium blocks it, as the straight-line model of Jensen et al. has it. On a convex
+//! medium the two agree (a ray that leaves it never meets it again).
+//!
 //! ## Shadow-ray roulette (unbiased)
 //! Deep inside a thick medium almost every connection is attenuated to nothing, yet each
 //! costs two rays: the exit ray (step 1) and the visibility ray (step 2). With a
@@ -274,9 +285,74 @@ pub struct Lights {
     pub lights: Vec<Light>,
     /// The occluders.
     pub occluders: Vec<Occluder>,
+    /// How light rays that cross the medium again are treated (module docs, "Light
+    /// through the medium"): `Some(σt per channel)` attenuates them by e^(−σt·length
+    /// inside) (exact at η = 1, set by [`super::Scene::set_transport`]); `None` lets the
+    /// medium block them (the straight-line model).
+    pub through_medium: Option<[f32; 3]>,
 }
 
+/// The most medium crossings one light ray is followed through; beyond, it counts as
+/// blocked.
+pub const MAX_CROSSINGS: usize = 32;
+
 impl Lights {
+    /// The fraction of light from the light along `toward` that reaches the surface point
+    /// `x` (outward unit `normal`): 0 from behind the surface or through an occluder;
+    /// otherwise, with [`Lights::through_medium`] off, 0 or 1 as the medium blocks the
+    /// segment, and with it on, e^(−σt·L) with L the segment's length inside the medium
+    /// (0 after [`MAX_CROSSINGS`] crossings).
+    pub fn transmission<G: Geometry + ?Sized>(
+        &self,
+        geometry: &G,
+        x: Vec3,
+        normal: Vec3,
+        toward: &Toward,
+        channel: usize,
+    ) -> f32 {
+        let Some(sigma_t) = self.through_medium.map(|s| s[channel.min(2)]) else {
+            return if self.visible(geometry, x, normal, toward) {
+                1.0
+            } else {
+                0.0
+            };
+        };
+        if !(normal.dot(toward.direction) > 0.0) {
+            return 0.0;
+        }
+        let reach = if toward.distance.is_finite() {
+            toward.distance
+        } else {
+            DIRECTIONAL_REACH
+        };
+        if self
+            .occluders
+            .iter()
+            .any(|o| o.blocks(x, toward.direction, reach))
+        {
+            return 0.0;
+        }
+        let d = toward.direction;
+        let (mut at, mut travelled, mut inside) = (x, 0.0_f32, 0.0_f32);
+        for _ in 0..MAX_CROSSINGS {
+            let Some(entry) = geometry.hit_from_outside(at, d, reach - travelled) else {
+                return libm::expf(-sigma_t * inside);
+            };
+            travelled += entry.distance;
+            let left = reach - travelled;
+            match geometry.intersect(entry.point, d, left) {
+                Some(exit) => {
+                    inside += exit.distance;
+                    travelled += exit.distance;
+                    at = exit.point;
+                }
+                // The light is inside the medium.
+                None => return libm::expf(-sigma_t * (inside + left.max(0.0))),
+            }
+        }
+        0.0
+    }
+
     /// Whether light reaches the surface point `x` (outward unit `normal`) from the light
     /// along `toward`: not behind the surface, no occluder, no self-shadowing.
     pub fn visible<G: Geometry + ?Sized>(
@@ -316,11 +392,12 @@ impl Lights {
             let Some(toward) = light.toward(x) else {
                 continue;
             };
-            if !self.visible(geometry, x, normal, &toward) {
+            let reaching = self.transmission(geometry, x, normal, &toward, channel);
+            if !(reaching > 0.0) {
                 continue;
             }
             let cos = normal.dot(toward.direction);
-            total += light.emission(x, channel) * cos * fresnel_transmittance(eta, cos);
+            total += reaching * light.emission(x, channel) * cos * fresnel_transmittance(eta, cos);
         }
         total
     }
@@ -352,14 +429,16 @@ impl Lights {
             let Some(toward) = light.toward(x) else {
                 continue;
             };
-            if !self.visible(geometry, x, normal, &toward) {
+            let reaching = self.transmission(geometry, x, normal, &toward, channel);
+            if !(reaching > 0.0) {
                 continue;
             }
             let mirror = reflect(-toward.direction, normal);
             let cos_alpha = mirror.dot(to_viewer);
             if cos_alpha > 0.0 {
                 let cos_l = normal.dot(toward.direction);
-                total += norm
+                total += reaching
+                    * norm
                     * libm::powf(cos_alpha, gloss.exponent)
                     * f_r
                     * light.emission(x, channel)
@@ -438,10 +517,11 @@ impl Lights {
             distance: toward.distance - exit.distance,
             ..toward
         };
-        if !self.visible(geometry, exit.point, exit.normal, &rest) {
+        let reaching = self.transmission(geometry, exit.point, exit.normal, &rest, channel);
+        if !(reaching > 0.0) {
             return None;
         }
-        let value = light.emission(p, channel) * attenuation * weight;
+        let value = light.emission(p, channel) * attenuation * weight * reaching;
         if value > 0.0 && value.is_finite() {
             Some(LightSample { direction, value })
         } else {
@@ -581,6 +661,7 @@ mod tests {
                 normal: Vec3::Z,
                 inward: Vec3::NEG_X,
             }],
+            through_medium: None,
         };
         let lit = lights.irradiance(&HalfSpace, 1.0, Vec3::new(0.1, 3.0, 0.0), Vec3::Z, 0);
         let dark = lights.irradiance(&HalfSpace, 1.0, Vec3::new(-0.1, 3.0, 0.0), Vec3::Z, 0);
@@ -596,6 +677,7 @@ mod tests {
                 irradiance: [2.0; 3],
             }],
             occluders: vec![],
+            through_medium: None,
         };
         let medium = Medium::new(0.5, 0.5, 0.0, 1.0).unwrap();
         let s = lights
@@ -625,6 +707,7 @@ mod tests {
                 irradiance: [1.0; 3],
             }],
             occluders: vec![],
+            through_medium: None,
         };
         let medium = Medium::new(0.1, 9.9, 0.0, 1.0).unwrap(); // σt = 10
         let roulette = ShadowRoulette::new(1e-2).unwrap(); // cut-off ln(100)/10 ≈ 0.46
@@ -679,6 +762,45 @@ mod tests {
         assert!((cut - 1e3_f32.ln() / 10.0).abs() < 1e-6, "{cut}");
         let refractive = Medium::new(0.1, 9.9, 0.0, 1.3).unwrap();
         assert_eq!(ShadowRoulette::default().cutoff(&refractive), f32::INFINITY);
+    }
+
+    /// Exact transport: light reaching a point on one box through another box of the
+    /// medium is attenuated by e^(−σt·thickness), blocked without it, and unaffected
+    /// where the other box is not in the way.
+    #[test]
+    fn light_through_another_part_of_the_medium_is_attenuated() {
+        use crate::mesh::builtin::box_mesh;
+        use crate::render::mesh_geometry::MeshGeometry;
+        // Box A: z in [2, 2.5]; box B: z in [0, 1]; both x, y in [−1, 1].
+        let a = box_mesh(Vec3::new(-1.0, -1.0, 2.0), Vec3::new(1.0, 1.0, 2.5), 1);
+        let mut mesh = box_mesh(Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 1.0), 1);
+        let base = mesh.positions.len() as u32;
+        mesh.positions.extend(a.positions);
+        mesh.triangles.extend(
+            a.triangles
+                .iter()
+                .map(|t| [t[0] + base, t[1] + base, t[2] + base]),
+        );
+        let geometry = MeshGeometry::new(&mesh);
+        let mut lights = Lights {
+            lights: vec![Light::Directional {
+                direction: Vec3::NEG_Z,
+                irradiance: [1.0; 3],
+            }],
+            occluders: vec![],
+            through_medium: Some([2.0; 3]),
+        };
+        let toward = lights.lights[0].toward(Vec3::new(0.2, 0.3, 1.0)).unwrap();
+        let x = Vec3::new(0.2, 0.3, 1.0); // on B's top face, under A
+        let through = lights.transmission(&geometry, x, Vec3::Z, &toward, 0);
+        assert!((through - (-2.0_f32 * 0.5).exp()).abs() < 1e-5, "{through}");
+        let beside = lights.lights[0].toward(Vec3::new(5.0, 0.0, 1.0)).unwrap();
+        assert_eq!(
+            lights.transmission(&geometry, Vec3::new(5.0, 0.0, 1.0), Vec3::Z, &beside, 0),
+            1.0
+        );
+        lights.through_medium = None;
+        assert_eq!(lights.transmission(&geometry, x, Vec3::Z, &toward, 0), 0.0);
     }
 
     #[test]

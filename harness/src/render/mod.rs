@@ -100,6 +100,33 @@ pub struct RenderSettings {
     /// Russian roulette on the light connections' shadow rays (unbiased; see
     /// [`light`]'s "Shadow-ray roulette").
     pub shadow_roulette: ShadowRoulette,
+    /// Light and paths that meet the medium again ([`light`]'s "Light through the
+    /// medium"). Set it with [`Scene::set_transport`], which also updates the lights.
+    pub transport: Transport,
+}
+
+/// How light and eye paths that leave the medium and meet it again are treated.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Transport {
+    /// Exact at η = 1: light rays are attenuated through other parts of the medium, and
+    /// eye paths that leave it continue in a straight line and may enter it again (MC and
+    /// hybrid). At η ≠ 1 it is [`Transport::Straight`].
+    #[default]
+    Exact,
+    /// The straight-line model: the medium blocks light rays that would cross it again,
+    /// and a path that leaves it ends.
+    Straight,
+}
+
+impl Transport {
+    /// The scene-file and command-line name.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Exact => "exact",
+            Self::Straight => "straight",
+        }
+    }
 }
 
 impl Default for RenderSettings {
@@ -110,6 +137,7 @@ impl Default for RenderSettings {
             seed: 1,
             max_events: 100_000,
             shadow_roulette: ShadowRoulette::default(),
+            transport: Transport::Exact,
         }
     }
 }
@@ -129,6 +157,27 @@ pub struct Scene {
     pub material: Material,
     /// Method, spp, seed, bounds.
     pub settings: RenderSettings,
+}
+
+impl Scene {
+    /// Sets the transport and the lights' treatment of the medium to match: light
+    /// through the medium is attenuated iff the transport is exact and every channel has
+    /// η = 1.
+    pub fn set_transport(&mut self, transport: Transport) {
+        self.settings.transport = transport;
+        self.lights.through_medium = self.follows_reentry().then(|| {
+            let m = &self.material.media;
+            [m[0].sigma_t(), m[1].sigma_t(), m[2].sigma_t()]
+        });
+    }
+
+    /// Whether eye paths that leave the medium are followed back into it: exact
+    /// transport and η = 1 in every channel.
+    #[must_use]
+    pub fn follows_reentry(&self) -> bool {
+        self.settings.transport == Transport::Exact
+            && self.material.media.iter().all(|m| m.eta() == 1.0)
+    }
 }
 
 /// When to stop early: a flag (set by a Ctrl-C handler) and a deadline, both checked

@@ -208,6 +208,9 @@ pub fn canonical_command(scene: &Scene, scene_path: &Path) -> String {
         " --spp {} --seed {} --max-events {}",
         s.spp, s.seed, s.max_events
     );
+    if s.transport != crate::render::Transport::default() {
+        let _ = write!(c, " --transport {}", s.transport.name());
+    }
     if s.shadow_roulette != crate::render::ShadowRoulette::default() {
         let _ = write!(c, " --shadow-roulette {}", s.shadow_roulette.floor);
     }
