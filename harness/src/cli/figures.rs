@@ -150,6 +150,30 @@ struct E5Method {
 const BUNNY_THICK: &str = include_str!("../../scenes/bunny.toml");
 const BUNNY_THIN: &str = include_str!("../../scenes/bunny-thin.toml");
 
+/// E5's two scenes, in report order.
+pub const E5_VARIANTS: [&str; 2] = ["thick", "thin"];
+
+/// E5's built-in bunny scene `variant` (`thick`: σt = 10, `thin`: σt = 1) at
+/// `resolution`² pixels, with the scene file's method and spp (also used by `sss bench`).
+///
+/// # Errors
+/// [`CliError::Failure`] for an unknown variant or a scene that does not parse.
+pub fn e5_scene(variant: &str, resolution: u32) -> Result<Scene, CliError> {
+    let text = match variant {
+        "thick" => BUNNY_THICK,
+        "thin" => BUNNY_THIN,
+        other => {
+            return Err(CliError::Failure(format!(
+                "unknown E5 variant \"{other}\": expected thick or thin"
+            )))
+        }
+    };
+    let mut scene = parse_scene(&format!("bunny-{variant}"), text).map_err(CliError::Failure)?;
+    scene.camera.width = resolution;
+    scene.camera.height = resolution;
+    Ok(scene)
+}
+
 fn render_scene(scene: &Scene, pool: &Pool) -> (Vec<[f32; 3]>, f64) {
     let progress = render::progress_bar(0, "figures", true);
     let r = render::render(scene, pool, &progress, &Stop::never());
@@ -241,11 +265,9 @@ fn e5(
 ) -> Result<(Vec<E5Method>, Vec<Convergence>), CliError> {
     let mut out = Vec::new();
     let mut curves = Vec::new();
-    for (variant, text) in [("thick", BUNNY_THICK), ("thin", BUNNY_THIN)] {
-        let mut base = parse_scene(&format!("bunny-{variant}"), text).map_err(CliError::Failure)?;
+    for variant in E5_VARIANTS {
         let res = sizes.bunny_resolution;
-        base.camera.width = res;
-        base.camera.height = res;
+        let base = e5_scene(variant, res)?;
         let mut reference = base.clone();
         reference.settings.method = RenderMethod::MonteCarlo;
         reference.settings.spp = sizes.reference_spp;
