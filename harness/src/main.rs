@@ -33,6 +33,9 @@ enum Command {
     Wedge(cli::wedge::WedgeArgs),
     /// Every experiment (E1–E5) with plots, images, JSON and a report.md.
     Figures(cli::figures::FiguresArgs),
+    /// Issue 7's benchmarks: photons/s and events/s on E1 (one thread), hybrid/MC
+    /// ratios, 1 -> N thread scaling, E5 samples/s; markdown tables or JSON.
+    Bench(cli::bench::BenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -45,6 +48,7 @@ fn main() -> ExitCode {
         Command::Shadow(args) => cli::shadow::run(args),
         Command::Wedge(args) => cli::wedge::run(args),
         Command::Figures(args) => cli::figures::run(args),
+        Command::Bench(args) => cli::bench::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

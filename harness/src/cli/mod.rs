@@ -6,6 +6,7 @@
 //! parse errors are clap's). clap parses `NaN` and `inf` as valid floats, so every float
 //! is checked here or by `sss_kernel::Medium::new`.
 
+pub mod bench;
 pub mod events;
 pub mod figures;
 pub mod merge;
