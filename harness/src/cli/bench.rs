@@ -16,7 +16,9 @@
 //! * `scaling`: wall time on 1 and on `--threads` threads of an E1 slab run (pure MC,
 //!   σs/σa = 100, the parallel driver `crate::parallel` through
 //!   [`run_slab`]) and of a hybrid render of the thick bunny (`crate::render`), with the
-//!   speedup and whether the two results are bit-identical (they must be).
+//!   speedup, the cores each run actually obtained (process CPU seconds / wall seconds:
+//!   on a loaded machine the 2-thread run may get far fewer than 2) and whether the two
+//!   results are bit-identical (they must be).
 //! * `e5`: eye-path samples/s (pixel samples, background pixels included) rendering E5's
 //!   thick and thin bunny by mc, hybrid and jensen, **one thread**.
 //!
@@ -294,6 +296,28 @@ pub fn thread_cpu_seconds() -> Option<f64> {
     Some(ns as f64 * 1e-9)
 }
 
+/// The CPU time (user + system) of the whole process, in seconds, from fields 14 and 15
+/// of Linux's `/proc/self/stat` (`None` elsewhere). They count in clock ticks of
+/// USER_HZ = 100 (fixed by the kernel ABI on x86 and ARM), so the resolution is 10 ms.
+#[must_use]
+pub fn process_cpu_seconds() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // The command name (field 2) is in parentheses and may contain spaces.
+    let rest = text.rsplit_once(')')?.1;
+    let mut fields = rest.split_whitespace().skip(11);
+    let utime: u64 = fields.next()?.parse().ok()?;
+    let stime: u64 = fields.next()?.parse().ok()?;
+    Some((utime + stime) as f64 / 100.0)
+}
+
+/// CPU seconds spent by the process while `f` runs, with `f`'s result.
+fn with_cpu<T>(f: impl FnOnce() -> T) -> (T, Option<f64>) {
+    let before = process_cpu_seconds();
+    let value = f();
+    let cpu = before.zip(process_cpu_seconds()).map(|(a, b)| b - a);
+    (value, cpu)
+}
+
 /// The load averages from `/proc/loadavg` (`None` elsewhere).
 #[must_use]
 pub fn load_average() -> Option<[f64; 3]> {
@@ -535,6 +559,11 @@ pub struct Scaling {
     pub threads: [usize; 2],
     /// Wall-clock seconds at each.
     pub seconds: [f64; 2],
+    /// CPU seconds of the process at each (`None` where the OS does not say).
+    pub cpu_seconds: [Option<f64>; 2],
+    /// CPU seconds / wall seconds at each: the cores the run actually got (on a loaded
+    /// machine, the 2-thread run may get far fewer than 2, which caps its speedup).
+    pub cores_obtained: [Option<f64>; 2],
     /// seconds[0] / seconds[1].
     pub speedup: f64,
     /// Whether the two results are bit-identical.
@@ -632,15 +661,20 @@ fn scaling_group(plan: &BenchPlan, quiet: bool) -> Result<Vec<Scaling>, CliError
         max_events: WalkConfig::default().max_events,
     };
     let mut results = Vec::new();
-    for &threads in &counts {
+    let mut cpu = [None; 2];
+    for (k, &threads) in counts.iter().enumerate() {
         note(quiet, &format!("scaling slab on {threads} thread(s)"));
         let runner = Runner::new(Some(threads)).map_err(|e| CliError::Failure(e.to_string()))?;
-        results.push(run_slab(
-            &config,
-            SlabMethod::MonteCarlo,
-            &runner,
-            &ProgressBar::hidden(),
-        ));
+        let (result, c) = with_cpu(|| {
+            run_slab(
+                &config,
+                SlabMethod::MonteCarlo,
+                &runner,
+                &ProgressBar::hidden(),
+            )
+        });
+        results.push(result);
+        cpu[k] = c;
     }
     let seconds = [results[0].seconds, results[1].seconds];
     out.push(Scaling {
@@ -651,6 +685,8 @@ fn scaling_group(plan: &BenchPlan, quiet: bool) -> Result<Vec<Scaling>, CliError
         ),
         threads: counts,
         seconds,
+        cpu_seconds: cpu,
+        cores_obtained: obtained(cpu, seconds),
         speedup: seconds[0] / seconds[1].max(1e-9),
         identical: results[0].rd_total.to_bits() == results[1].rd_total.to_bits()
             && results[0].values == results[1].values,
@@ -662,11 +698,14 @@ fn scaling_group(plan: &BenchPlan, quiet: bool) -> Result<Vec<Scaling>, CliError
     scene.settings.spp = spp;
     let mut images = Vec::new();
     let mut times = [0.0; 2];
+    let mut cpu = [None; 2];
     for (k, &threads) in counts.iter().enumerate() {
         note(quiet, &format!("scaling render on {threads} thread(s)"));
         let pool = Pool::new(Some(threads)).map_err(CliError::Failure)?;
-        let r = render::render(&scene, &pool, &ProgressBar::hidden(), &Stop::never());
+        let (r, c) =
+            with_cpu(|| render::render(&scene, &pool, &ProgressBar::hidden(), &Stop::never()));
         times[k] = r.seconds;
+        cpu[k] = c;
         images.push(r.film.image());
     }
     out.push(Scaling {
@@ -674,10 +713,16 @@ fn scaling_group(plan: &BenchPlan, quiet: bool) -> Result<Vec<Scaling>, CliError
         what: format!("thick bunny (E5), hybrid, {res}x{res}, {spp} spp"),
         threads: counts,
         seconds: times,
+        cpu_seconds: cpu,
+        cores_obtained: obtained(cpu, times),
         speedup: times[0] / times[1].max(1e-9),
         identical: images[0] == images[1],
     });
     Ok(out)
+}
+
+fn obtained(cpu: [Option<f64>; 2], wall: [f64; 2]) -> [Option<f64>; 2] {
+    [0, 1].map(|k| cpu[k].map(|c| c / wall[k].max(1e-9)))
 }
 
 fn e5_group(plan: &BenchPlan, quiet: bool) -> Result<Vec<E5Rate>, CliError> {
@@ -761,6 +806,10 @@ fn grouped(x: f64) -> String {
     out
 }
 
+fn cores(x: Option<f64>) -> String {
+    x.map_or("—".to_string(), |c| format!("{c:.2}"))
+}
+
 /// The markdown report.
 #[must_use]
 pub fn markdown(report: &BenchReport) -> String {
@@ -834,12 +883,12 @@ pub fn markdown(report: &BenchReport) -> String {
         let _ = writeln!(s, "### Parallel scaling\n");
         let _ = writeln!(
             s,
-            "| run | threads | seconds | speedup | bit-identical |\n|---|---|---|---|---|"
+            "| run | threads | seconds | speedup | cores obtained (CPU s / wall s) | bit-identical |\n|---|---|---|---|---|---|"
         );
         for r in rows {
             let _ = writeln!(
                 s,
-                "| {}: {} | {} → {} | {:.3} → {:.3} | {:.2}× | {} |",
+                "| {}: {} | {} → {} | {:.3} → {:.3} | {:.2}× | {} → {} | {} |",
                 r.run,
                 r.what,
                 r.threads[0],
@@ -847,6 +896,8 @@ pub fn markdown(report: &BenchReport) -> String {
                 r.seconds[0],
                 r.seconds[1],
                 r.speedup,
+                cores(r.cores_obtained[0]),
+                cores(r.cores_obtained[1]),
                 if r.identical { "yes" } else { "NO" }
             );
         }
