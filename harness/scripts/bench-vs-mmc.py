@@ -36,7 +36,12 @@ What runs (issue 7's MMC configuration):
   error is from per-photon contributions.
 * Exact: 1 - H(1) sqrt(1 - alpha) (Chandrasekhar's H for isotropic scattering) for g = 0;
   `sss bench` prints it, this script reuses that number. No exact value for g > 0: there
-  the two estimates are compared with each other (combined standard error).
+  each estimate is compared with an independent reference if `--reference N` asks for
+  one (else the two with each other, combined standard error): N photons of a plain
+  double-precision numpy Monte Carlo written here ([`reference`]: the same estimator,
+  implicit capture with roulette at 1e-4 and survival 0.1, Henyey-Greenstein by the
+  textbook inverse CDF, MCML's direction update; checked at g = 0 against the exact
+  value), and its deviation is in the combined standard error of the two.
 
 Rates are wall clock (time.perf_counter around each pmmc.run; our rows' own timers) and
 CPU time (time.process_time for pmmc, the thread's CPU time for ours), both on one thread.
@@ -144,6 +149,51 @@ def pmmc_row(pmmc, np, node, elem, ratio, g, seconds, batches):
     }
 
 
+def reference(np, ratio, g, photons, seed):
+    """Total diffuse reflectance of the half-space, pencil beam at normal incidence,
+    eta = 1, by a vectorised f64 Monte Carlo independent of both programs."""
+    albedo = ratio / (1.0 + ratio)
+    rng = np.random.default_rng(seed)
+    z, w = np.zeros(photons), np.ones(photons)
+    ux, uy, uz = np.zeros(photons), np.zeros(photons), np.ones(photons)
+    reflected = np.zeros(photons)
+    live = np.arange(photons)
+    while live.size:
+        # Depth z > 0 inside; a free flight of -ln(1 - xi) mean free paths.
+        zn = z[live] - uz[live] * np.log1p(-rng.random(live.size))
+        out = zn < 0.0
+        reflected[live[out]] += w[live[out]]
+        live, zn = live[~out], zn[~out]
+        z[live] = zn
+        w[live] *= albedo
+        n = live.size
+        xi = rng.random(n)
+        if g == 0.0:
+            ct = 2.0 * xi - 1.0
+        else:
+            t = (1.0 - g * g) / (1.0 - g + 2.0 * g * xi)
+            ct = (1.0 + g * g - t * t) / (2.0 * g)
+        ct = np.clip(ct, -1.0, 1.0)
+        st = np.sqrt(1.0 - ct * ct)
+        phi = 2.0 * np.pi * rng.random(n)
+        cp, sp = np.cos(phi), np.sin(phi)
+        a, b, c = ux[live], uy[live], uz[live]
+        den = np.sqrt(np.maximum(1.0 - c * c, 0.0))
+        polar = den < 1e-5
+        safe = np.where(polar, 1.0, den)
+        ux[live] = np.where(polar, st * cp, st * (a * c * cp - b * sp) / safe + a * ct)
+        uy[live] = np.where(polar, st * sp, st * (b * c * cp + a * sp) / safe + b * ct)
+        uz[live] = np.where(polar, np.sign(c) * ct, -st * cp * den + c * ct)
+        low = w[live] < 1e-4
+        if low.any():
+            lo = live[low]
+            survive = rng.random(lo.size) < 0.1
+            w[lo[survive]] *= 10.0
+            w[lo[~survive]] = 0.0
+            live = live[w[live] > 0.0]
+    return reflected.mean(), reflected.std(ddof=1) / np.sqrt(photons)
+
+
 def sss_rows(binary, seconds):
     cmd = [binary, "bench", "--only", "walk", "--json", "--quiet", "--seconds", str(seconds)]
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
@@ -164,6 +214,13 @@ def main():
     ap.add_argument("--seconds", type=float, default=4.0, help="seconds per row and program")
     ap.add_argument("--batches", type=int, default=8, help="pmmc runs per row (for its SE)")
     ap.add_argument("--sss", default=default_sss, help="the release sss binary")
+    ap.add_argument(
+        "--reference",
+        type=int,
+        default=0,
+        metavar="N",
+        help="also run N photons of the independent numpy reference for the g > 0 rows",
+    )
     args = ap.parse_args()
     if args.batches < 2:
         sys.exit("--batches must be at least 2 (the standard error needs two)")
@@ -191,6 +248,12 @@ def main():
         print(f"pmmc sigma_s/sigma_a = {ratio:g}, g = {g:g} ...", file=sys.stderr)
         theirs[(ratio, g)] = pmmc_row(pmmc, np, node, elem, ratio, g, args.seconds, args.batches)
     load_after = loadavg()
+    refs = {}
+    if args.reference > 0:
+        for ratio, g in ROWS:
+            if g != 0.0:
+                print(f"reference sigma_s/sigma_a = {ratio:g}, g = {g:g} ...", file=sys.stderr)
+                refs[(ratio, g)] = reference(np, ratio, g, args.reference, 7)
 
     print(f"pmmc {version} against sss bench, one thread each, E1 (eta = 1)")
     print(f"load average before {load_before}, after {load_after}; {os.cpu_count()} cores\n")
@@ -210,6 +273,10 @@ def main():
         if exact is not None:
             z_t = f"{(t['rd_total'] - exact) / t['rd_total_stderr']:+.1f}"
             z_o = f"{(o['rd_total'] - exact) / o['rd_total_stderr']:+.1f}"
+        elif (ratio, g) in refs:
+            ref, ref_se = refs[(ratio, g)]
+            z_t = f"{(t['rd_total'] - ref) / math.hypot(t['rd_total_stderr'], ref_se):+.1f} vs ref"
+            z_o = f"{(o['rd_total'] - ref) / math.hypot(o['rd_total_stderr'], ref_se):+.1f} vs ref"
         else:
             se = math.hypot(t["rd_total_stderr"], o["rd_total_stderr"])
             z_t = "—"
@@ -225,6 +292,11 @@ def main():
         "\nexact (g = 0): "
         + ", ".join(f"{r['ratio']:g}: {r['exact']:.5f}" for r in ours.values() if r["exact"])
     )
+    for (ratio, g), (ref, se) in refs.items():
+        print(
+            f"reference (numpy f64, {args.reference} photons) at {ratio:g}, g = {g:g}: "
+            f"{ref:.5f} ± {se:.5f}"
+        )
 
 
 if __name__ == "__main__":
