@@ -8,11 +8,12 @@
 //!   σs/σa = 10, 100, 1000 at g = 0 and σs/σa = 100 at g = 0.5 and 0.9: photons/s,
 //!   events per photon, events/s, and the total diffuse reflectance with its standard
 //!   error, and photons per CPU-second of the thread ([`thread_cpu_seconds`], steadier
-//!   than wall-clock rates on a shared machine). For g = 0 the exact value 1 − H(1)·√(1 − α) (Chandrasekhar's H-function for
-//!   isotropic scattering, [`chandrasekhar_h`]) gives each estimate's deviation in
-//!   standard errors (MC must be unbiased; the hybrid's deviation is the dipole's
-//!   approximation, not noise). Then the hybrid/MC ratios at σs/σa = 1000 (issue 7
-//!   targets: ≥ 50× fewer events per photon, ≥ 30× more photons/s).
+//!   than wall-clock rates on a shared machine). For g = 0 the exact value
+//!   1 − H(1)·√(1 − α) (Chandrasekhar's H-function for isotropic scattering,
+//!   [`chandrasekhar_h`]) gives each estimate's deviation in standard errors (MC must
+//!   be unbiased; the hybrid's deviation is the dipole's approximation, not noise).
+//!   Then the hybrid/MC ratios at σs/σa = 1000 (issue 7 targets: ≥ 50× fewer events
+//!   per photon, ≥ 30× more photons/s).
 //! * `scaling`: wall time on 1 and on `--threads` threads of an E1 slab run (pure MC,
 //!   σs/σa = 100, the parallel driver `crate::parallel` through
 //!   [`run_slab`]) and of a hybrid render of the thick bunny (`crate::render`), with the
