@@ -65,11 +65,33 @@ impl HalfSpace {
 }
 
 impl Surface for HalfSpace {
+    /// The plane z = 0 specialised (the walks' hot path on E1): the segment leaves iff
+    /// d_z > 0 and `t = max(0, −o_z/d_z) ≤ t_max`; the hit is `(o_x + t·d_x, o_y + t·d_y, 0)`.
+    ///
+    /// The same values as the generic [`Plane::exit_distance`] and [`Plane::project`] with
+    /// normal +z, whose products with the zero components add only signed zeros: the
+    /// parameter is bit for bit the same, and so is the point except that its z is always
+    /// +0.0 (the generic projection can give −0.0 when the unsnapped z is exactly −0.0).
+    #[inline]
     fn intersect(&self, origin: Vec3, direction: Vec3, t_max: f32) -> Option<SurfacePoint> {
-        convex_intersect(&[Self::PLANE], origin, direction, t_max)
+        if !(direction.z > 0.0) {
+            return None;
+        }
+        let t = -origin.z / direction.z;
+        let t = if t > 0.0 { t } else { 0.0 };
+        if !(t <= t_max) {
+            return None;
+        }
+        Some(SurfacePoint {
+            point: Vec3::new(origin.x + direction.x * t, origin.y + direction.y * t, 0.0),
+            normal: Vec3::Z,
+            distance: t,
+        })
     }
+    #[inline]
     fn ball_is_free(&self, point: Vec3, radius: f32) -> bool {
-        Self::PLANE.depth(point) >= radius
+        // depth = −z (the generic form differs only in the sign of a zero).
+        -point.z >= radius
     }
     fn closest_point(&self, point: Vec3) -> SurfacePoint {
         Self::PLANE.project(point)
