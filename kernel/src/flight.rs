@@ -10,6 +10,7 @@
 ///
 /// See also [`transmittance`] and [`free_flight_pdf`].
 #[must_use]
+#[inline]
 pub fn sample_free_flight(sigma_t: f32, xi: f32) -> f32 {
     if !(sigma_t > 0.0) {
         return f32::MAX;

@@ -32,6 +32,7 @@ pub const UNIT_NORM2_TOLERANCE: f32 = 1.0 / 2_097_152.0;
 ///
 /// See also [`Frame::from_direction_or_z`], which builds its frame on this.
 #[must_use]
+#[inline]
 pub fn unit_or_z(v: Vec3) -> Vec3 {
     if !(v.x.is_finite() && v.y.is_finite() && v.z.is_finite()) {
         return Vec3::Z;
@@ -84,8 +85,10 @@ impl Frame {
     ///
     /// See also [`Frame::from_direction_or_z`] (total) and [`unit_or_z`].
     #[must_use]
+    #[inline]
     pub fn from_normal(n: Vec3) -> Frame {
-        let s = libm::copysignf(1.0, n.z);
+        // copysign(1, n.z) by its bits (libm's is an out-of-line call): ±1.0 exactly.
+        let s = f32::from_bits(0x3f80_0000 | (n.z.to_bits() & 0x8000_0000));
         let a = -1.0 / (s + n.z);
         let b = n.x * n.y * a;
         Frame {
@@ -106,6 +109,7 @@ impl Frame {
     ///
     /// See also [`unit_or_z`].
     #[must_use]
+    #[inline]
     pub fn from_direction_or_z(v: Vec3) -> Frame {
         Frame::from_normal(unit_or_z(v))
     }
@@ -117,6 +121,7 @@ impl Frame {
     ///
     /// See also [`Frame::to_local`], its inverse.
     #[must_use]
+    #[inline]
     pub fn to_world(&self, local: Vec3) -> Vec3 {
         self.tangent * local.x + self.bitangent * local.y + self.normal * local.z
     }

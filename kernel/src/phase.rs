@@ -60,6 +60,7 @@ pub const XI_MAX: f32 = 1.0 - 1.0 / 16_777_216.0;
 const INV_FOUR_PI: f32 = core::f32::consts::FRAC_1_PI * 0.25;
 
 /// g clamped to [−G_LIMIT, G_LIMIT], NaN → 0 (isotropic).
+#[inline]
 fn clamp_g(g: f32) -> f32 {
     if g.is_nan() {
         0.0
@@ -69,6 +70,7 @@ fn clamp_g(g: f32) -> f32 {
 }
 
 /// ξ clamped to [0, XI_MAX]; NaN, negatives and −0.0 → +0.0.
+#[inline]
 fn clamp_xi(xi: f32) -> f32 {
     if xi.is_nan() || xi <= 0.0 {
         0.0
@@ -106,6 +108,7 @@ fn clamp_end(e: f32) -> f32 {
 /// a = (2y·s)·(s·(1 + hx)) and b = (2x·t)·(t·((1 − h) + hx)). Every factor is a sum of
 /// non-negative terms, and the grouping keeps each partial product within [2x, 2] or
 /// [2y·s, 2], so nothing overflows and nothing underflows that the result does not.
+#[inline]
 fn ends_forward(h: f32, x: f32, y: f32) -> (f32, f32) {
     let one_minus_h = 1.0 - h;
     let one_plus_h = 1.0 + h;
@@ -239,6 +242,7 @@ pub struct HgCosSample {
 /// See also [`invert_hg_cos`] (its inverse), [`hg_eval_from_ends`] (its pdf) and
 /// [`sample_hg`] (a direction).
 #[must_use]
+#[inline]
 pub fn sample_hg_cos(g: f32, xi: f32) -> HgCosSample {
     let g = clamp_g(g);
     let xi = clamp_xi(xi);
@@ -364,11 +368,13 @@ pub fn sample_hg(g: f32, incoming: Vec3, xi1: f32, xi2: f32) -> PhaseSample {
 /// The direction of [`sample_hg`] without its pdf, bit for bit: the walks' hot path,
 /// which never needs the density of an exactly sampled phase function.
 #[must_use]
+#[inline]
 pub fn scatter_hg(g: f32, incoming: Vec3, xi1: f32, xi2: f32) -> Vec3 {
     direction_from_cos(&sample_hg_cos(g, xi1), incoming, xi2)
 }
 
 /// ω' = sin θ·(cos φ·t + sin φ·b) + cos θ·n around `incoming`, φ = 2π·`xi2`.
+#[inline]
 fn direction_from_cos(s: &HgCosSample, incoming: Vec3, xi2: f32) -> Vec3 {
     let frame = Frame::from_direction_or_z(incoming);
     let phi = core::f32::consts::TAU * clamp_xi(xi2);

@@ -70,6 +70,7 @@ const F64_UNIT: f64 = 1.0 / 9_007_199_254_740_992.0;
 ///
 /// Every output is exactly representable; the largest is 1 − 2⁻²⁴, never 1.0.
 #[must_use]
+#[inline]
 pub fn unit_f32<R: Rng + ?Sized>(rng: &mut R) -> f32 {
     (rng.next_u32() >> 8) as f32 * F32_UNIT
 }
@@ -78,6 +79,7 @@ pub fn unit_f32<R: Rng + ?Sized>(rng: &mut R) -> f32 {
 ///
 /// The largest output is 1 − 2⁻⁵³, never 1.0.
 #[must_use]
+#[inline]
 pub fn unit_f64<R: Rng + ?Sized>(rng: &mut R) -> f64 {
     (rng.next_u64() >> 11) as f64 * F64_UNIT
 }
