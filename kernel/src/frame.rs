@@ -34,12 +34,14 @@ pub const UNIT_NORM2_TOLERANCE: f32 = 1.0 / 2_097_152.0;
 #[must_use]
 #[inline]
 pub fn unit_or_z(v: Vec3) -> Vec3 {
-    if !(v.x.is_finite() && v.y.is_finite() && v.z.is_finite()) {
-        return Vec3::Z;
-    }
+    // The common case first: a NaN or infinite component makes len2 NaN or infinite and
+    // fails this test, so a vector that passes it is finite (no separate check needed).
     let len2 = v.x * v.x + v.y * v.y + v.z * v.z;
     if libm::fabsf(len2 - 1.0) <= UNIT_NORM2_TOLERANCE {
         return v;
+    }
+    if !(v.x.is_finite() && v.y.is_finite() && v.z.is_finite()) {
+        return Vec3::Z;
     }
     // Scale by the largest component first: w has max |wᵢ| = 1, so 1 ≤ |w|² ≤ 3.
     let m = libm::fmaxf(
