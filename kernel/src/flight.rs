@@ -25,7 +25,16 @@ pub fn sample_free_flight(sigma_t: f32, xi: f32) -> f32 {
     } else {
         0.0
     };
-    let t = -libm::log1pf(-xi) / sigma_t;
+    // On the 2⁻²⁴ grid of `rng::unit_f32` (and for every ξ ≥ ½, by Sterbenz) 1 − ξ is exact,
+    // and libm's logf of it is as accurate as log1pf(−ξ) (< 1 ulp) at half the cost. Off
+    // the grid 1 − ξ rounds, which would lose the digits of a small ξ: use log1pf there.
+    let u = 1.0 - xi;
+    let log_u = if 1.0 - u == xi {
+        libm::logf(u)
+    } else {
+        libm::log1pf(-xi)
+    };
+    let t = -log_u / sigma_t;
     if t < f32::MAX {
         t + 0.0
     } else {

@@ -57,3 +57,29 @@ fn transmittance_pdf_and_inverse_agree() {
     assert_eq!(transmittance(1.0, f32::INFINITY), 0.0);
     assert_eq!(free_flight_pdf(1.0, -1.0), 0.0);
 }
+
+/// Both branches of the free flight: logf(1 − ξ) where 1 − ξ is exact (the 2⁻²⁴ grid of
+/// unit_f32, and every ξ ≥ ½), log1pf(−ξ) elsewhere, which keeps the digits of a tiny
+/// off-grid ξ. Against −ln(1 − ξ) in f64: within 3 half-ulps relative (libm's logf and
+/// log1pf are < 1 ulp, then one exact negation and one rounded division by σt = 1).
+#[test]
+fn free_flight_is_accurate_on_and_off_the_grid() {
+    let tol = 3.0 * f64::from(f32::EPSILON) / 2.0;
+    let check = |xi: f32| {
+        let t = f64::from(sample_free_flight(1.0, xi));
+        let exact = -(-f64::from(xi)).ln_1p();
+        if exact == 0.0 {
+            assert_eq!(t, 0.0);
+        } else {
+            assert!(((t - exact) / exact).abs() <= tol, "xi = {xi:e}: {t:e} vs {exact:e}");
+        }
+    };
+    let mut rng = stream(3, 0);
+    (0..200_000).for_each(|_| check(unit_f32(&mut rng)));
+    // Off the grid: 1 − ξ would round (to 1 for the smallest), so log1pf must be used.
+    for xi in [1e-30_f32, 1e-10, 3e-8, 1.0e-7 + 1e-14, 0.1 + 1e-9, 0.3] {
+        check(xi);
+    }
+    assert!(sample_free_flight(1.0, 1e-10) > 0.0);
+    (1..64).for_each(|k| check(k as f32 / 64.0 + 1e-12));
+}
