@@ -336,7 +336,7 @@ pub struct PhaseSample {
 /// A new propagation direction after scattering, drawn exactly from the Henyey-Greenstein
 /// distribution around `incoming` (SPEC §2).
 ///
-/// cos θ from [`sample_hg_cos`]`(g, xi1)`, φ = 2π·`xi2` (sin φ, cos φ by `libm::sincosf`),
+/// cos θ from [`sample_hg_cos`]`(g, xi1)`, φ = 2π·`xi2` (sin φ, cos φ by [`sample_azimuth`]),
 /// and in the frame (t, b, n) = [`Frame::from_direction_or_z`]`(incoming)` (Duff et al.
 /// 2017) `ω' = sin θ·(cos φ·t + sin φ·b) + cos θ·n`, with sin θ = √(sin²θ) from the
 /// sampler's `a·b` (never √(1 − cos²θ)). `pdf` = [`hg_eval_from_ends`] of the sampler's
@@ -359,7 +359,10 @@ pub struct PhaseSample {
 pub fn sample_hg(g: f32, incoming: Vec3, xi1: f32, xi2: f32) -> PhaseSample {
     let s = sample_hg_cos(g, xi1);
     PhaseSample {
-        direction: direction_from_cos(&s, incoming, xi2),
+        direction: {
+            let (sin_phi, cos_phi) = sample_azimuth(xi2);
+            direction_from_cos(&s, incoming, sin_phi, cos_phi)
+        },
         cos_theta: s.cos_theta,
         pdf: hg_eval_from_ends(g, s.one_minus_cos, s.one_plus_cos),
     }
@@ -370,17 +373,143 @@ pub fn sample_hg(g: f32, incoming: Vec3, xi1: f32, xi2: f32) -> PhaseSample {
 #[must_use]
 #[inline]
 pub fn scatter_hg(g: f32, incoming: Vec3, xi1: f32, xi2: f32) -> Vec3 {
-    direction_from_cos(&sample_hg_cos(g, xi1), incoming, xi2)
+    let (sin_phi, cos_phi) = sample_azimuth(xi2);
+    scatter_hg_with_azimuth(g, incoming, xi1, sin_phi, cos_phi)
 }
 
-/// ω' = sin θ·(cos φ·t + sin φ·b) + cos θ·n around `incoming`, φ = 2π·`xi2`.
+/// The direction of [`scatter_hg`] from a precomputed azimuth, `(sin_phi, cos_phi)` as
+/// [`sample_azimuth`] or [`sample_azimuth_bits`] return it: bit for bit
+/// `scatter_hg(g, incoming, xi1, xi2)` when `(sin_phi, cos_phi) = sample_azimuth(xi2)`.
+///
+/// The walks draw the azimuth from raw generator bits ([`sample_azimuth_bits`]), which
+/// skips a float-to-integer conversion and a clamp per event. The pair is used as given:
+/// a pair off the unit circle gives a direction off the unit sphere by as much.
+///
+/// See also [`scatter_hg`], [`isotropic_with_azimuth`].
+#[must_use]
 #[inline]
-fn direction_from_cos(s: &HgCosSample, incoming: Vec3, xi2: f32) -> Vec3 {
+pub fn scatter_hg_with_azimuth(
+    g: f32,
+    incoming: Vec3,
+    xi1: f32,
+    sin_phi: f32,
+    cos_phi: f32,
+) -> Vec3 {
+    direction_from_cos(&sample_hg_cos(g, xi1), incoming, sin_phi, cos_phi)
+}
+
+/// ω' = sin θ·(cos φ·t + sin φ·b) + cos θ·n around `incoming`.
+#[inline]
+fn direction_from_cos(s: &HgCosSample, incoming: Vec3, sin_phi: f32, cos_phi: f32) -> Vec3 {
     let frame = Frame::from_direction_or_z(incoming);
-    let phi = core::f32::consts::TAU * clamp_xi(xi2);
-    let (sin_phi, cos_phi) = libm::sincosf(phi);
     let sin_theta = libm::sqrtf(s.sin2_theta);
     (frame.tangent * cos_phi + frame.bitangent * sin_phi) * sin_theta + frame.normal * s.cos_theta
+}
+
+/// π/4 rounded to f32 (bits `0x3f490fdb`, 2.2e-8 above π/4).
+const FRAC_PI_4: f32 = core::f32::consts::FRAC_PI_4;
+
+/// `(sin φ, cos φ)` of a uniform azimuth φ = 2π·ξ, reduced to an octant without branches.
+///
+/// With w = 8ξ, octant k = ⌊w⌋ ∈ {0, …, 7} and u = w − k ∈ [0, 1) (both exact), the
+/// angle inside the octant is x = (π/4)·v with v = u for even k and v = 1 − u for odd k
+/// (exact on the 2⁻²⁴ grid of [`crate::rng::unit_f32`]); `libm::sincosf(x)` then runs its
+/// |x| ≤ π/4 kernel with no argument reduction, and φ = kπ/4 + (π/4)u follows from the
+/// exact symmetries of the octants: swap sine and cosine for k ∈ {1, 2, 5, 6}, negate the
+/// sine for k ≥ 4 and the cosine for k ∈ {2, 3, 4, 5}. The only rounding before sincosf
+/// is that of (π/4)·v (≤ 3e-8 in angle, where 2π·ξ in f32 rounds by up to 2.4e-7), so
+/// both values are within about 1e-7 of sin 2πξ and cos 2πξ, and sin² + cos² = 1 to
+/// about 2 ulps.
+///
+/// # Edge cases
+/// - ξ is clamped to [0, [`XI_MAX`]] (NaN → 0): ξ = 0 gives exactly (0, 1); ξ = ¼, ½, ¾
+///   give exactly (1, 0), (0, −1), (−1, 0) up to the sign of the zero.
+/// - Always finite, |sin φ|, |cos φ| ≤ 1.
+///
+/// See also [`sample_isotropic`] and [`sample_hg`], which use it for their azimuth.
+#[must_use]
+#[inline]
+pub fn sample_azimuth(xi: f32) -> (f32, f32) {
+    let w = 8.0 * clamp_xi(xi);
+    // 0 ≤ w < 8, so the truncation is the floor and k ≤ 7; u = w − k is exact.
+    let k = w as u32;
+    azimuth_in_octant(k, w - k as f32)
+}
+
+/// [`sample_azimuth`] of ξ = m·2⁻²⁴ from its 24-bit integer m (`bits & 0xffffff`; higher
+/// bits are ignored), bit for bit: the octant is k = m >> 21 and u = (m mod 2²¹)·2⁻²¹,
+/// both exact, with no float-to-integer conversion. For the walks, which hold the raw
+/// generator output (m is what [`crate::rng::unit_f32`] scales by 2⁻²⁴).
+///
+/// See also [`sample_azimuth`].
+#[must_use]
+#[inline]
+pub fn sample_azimuth_bits(bits: u32) -> (f32, f32) {
+    let m = bits & 0x00ff_ffff;
+    azimuth_in_octant(m >> 21, (m & 0x001f_ffff) as f32 * (1.0 / 2_097_152.0))
+}
+
+/// (sin φ, cos φ) for φ = (π/4)(k + u), k ∈ {0, …, 7}, u ∈ [0, 1) (see [`sample_azimuth`]).
+#[inline]
+fn azimuth_in_octant(k: u32, u: f32) -> (f32, f32) {
+    // v = u for even k, 1 − u for odd k, as j + (1 − 2j)·u with j ∈ {0, 1}: exact products.
+    let j = (k & 1) as f32;
+    let v = j + (1.0 - 2.0 * j) * u;
+    let (s, c) = libm::sincosf(FRAC_PI_4 * v);
+    let (s, c) = (s.to_bits(), c.to_bits());
+    // Swap for k ∈ {1, 2, 5, 6}, i.e. bit 0 of (k + 1)/2; by masks, not branches (the
+    // octant is random, a branch on it mispredicts half the time).
+    let swap = 0u32.wrapping_sub(((k + 1) >> 1) & 1);
+    let sin_bits = (s & !swap) | (c & swap);
+    let cos_bits = (c & !swap) | (s & swap);
+    // Signs: sin φ < 0 for k ≥ 4, cos φ < 0 for k ∈ {2, 3, 4, 5}, i.e. bit 0 of (k + 2)/4.
+    let sin_sign = (k >> 2) << 31;
+    let cos_sign = (((k + 2) >> 2) & 1) << 31;
+    (
+        f32::from_bits(sin_bits ^ sin_sign),
+        f32::from_bits(cos_bits ^ cos_sign),
+    )
+}
+
+/// A uniformly distributed direction on the unit sphere (pdf 1/(4π) per steradian):
+/// `(sin θ cos φ, sin θ sin φ, cos θ)` with cos θ = 2ξ₁ − 1, sin θ = √((2ξ₁)·(2(1 − ξ₁)))
+/// and (sin φ, cos φ) = [`sample_azimuth`]`(ξ₂)`.
+///
+/// This is Henyey-Greenstein sampling at g = 0 exactly, without the frame: at g = 0 the
+/// scattered direction does not depend on the incoming one, and [`sample_hg_cos`]`(0, ξ₁)`
+/// returns exactly this cos θ and sin²θ, so the result equals
+/// [`scatter_hg`]`(0.0, Vec3::Z, ξ₁, ξ₂)` (the frame around +z is the identity; the
+/// frame's products with zero can only change the sign of a zero component). The
+/// walks take this path only when g is exactly 0 (±0.0): for any g ≠ 0, however small,
+/// the HG density differs from uniform (by 3g·cos θ to first order), so no threshold is
+/// used.
+///
+/// |ω'| is within 1e-6 of 1. ξ₁, ξ₂ are clamped to [0, [`XI_MAX`]] (NaN → 0); ξ₁ = 0
+/// gives exactly −z. Always finite.
+///
+/// See also [`sample_azimuth`], [`scatter_hg`].
+#[must_use]
+#[inline]
+pub fn sample_isotropic(xi1: f32, xi2: f32) -> Vec3 {
+    let (sin_phi, cos_phi) = sample_azimuth(xi2);
+    isotropic_with_azimuth(xi1, sin_phi, cos_phi)
+}
+
+/// [`sample_isotropic`] from a precomputed azimuth (see [`scatter_hg_with_azimuth`]): bit
+/// for bit `sample_isotropic(xi1, xi2)` when `(sin_phi, cos_phi) = sample_azimuth(xi2)`.
+///
+/// cos θ = 2ξ₁ − 1 is formed directly: at g = 0 [`sample_hg_cos`] returns 1 − a for
+/// ξ₁ ≥ ½ and b − 1 below, and both equal 2ξ₁ − 1 (for ξ₁ ≥ ½, 1 − ξ₁ and 2ξ₁ − 1 are exact
+/// by Sterbenz's lemma). `xi1` is clamped as in [`sample_isotropic`].
+#[must_use]
+#[inline]
+pub fn isotropic_with_azimuth(xi1: f32, sin_phi: f32, cos_phi: f32) -> Vec3 {
+    let xi1 = clamp_xi(xi1);
+    // a = 1 − cos θ = 2(1 − ξ), b = 1 + cos θ = 2ξ, as in sample_hg_cos at g = 0.
+    let a = 2.0 * (1.0 - xi1);
+    let b = 2.0 * xi1;
+    let sin_theta = libm::sqrtf(a * b);
+    Vec3::new(sin_theta * cos_phi, sin_theta * sin_phi, b - 1.0)
 }
 
 /// The density per steradian with which [`sample_hg`] draws `outgoing` around `incoming`:

@@ -72,7 +72,35 @@ const F64_UNIT: f64 = 1.0 / 9_007_199_254_740_992.0;
 #[must_use]
 #[inline]
 pub fn unit_f32<R: Rng + ?Sized>(rng: &mut R) -> f32 {
-    (rng.next_u32() >> 8) as f32 * F32_UNIT
+    unit_f32_from_bits(rng.next_u32())
+}
+
+/// The [`unit_f32`] of the 32-bit output `x`: `(x >> 8) · 2⁻²⁴`, in [0, 1 − 2⁻²⁴].
+#[must_use]
+#[inline]
+pub const fn unit_f32_from_bits(x: u32) -> f32 {
+    (x >> 8) as f32 * F32_UNIT
+}
+
+/// Two uniform f32 in [0, 1) from one `next_u64`, each from the top 24 bits of one of its
+/// 32-bit halves: `((x >> 40) · 2⁻²⁴, ((x as u32) >> 8) · 2⁻²⁴)`.
+///
+/// Each is a [`unit_f32`] of a u32 (SPEC §8), at half the generator steps: the first
+/// equals what [`unit_f32`] would return from the same state, since xoshiro256++'s
+/// `next_u32` is the high half of its `next_u64`. The low half is as good as the high
+/// one: the ++ scrambler (a rotation and an addition over all 64 bits) leaves no linear
+/// artefacts in the low bits, unlike xoshiro256+, whose lowest bits are weak; rand_xoshiro
+/// takes the high half for `next_u32` for all its variants alike. Bits 0–7 are not used.
+/// The two values are independent and uniform on the grid k·2⁻²⁴ (for a generator whose
+/// 64-bit outputs are), the largest 1 − 2⁻²⁴, never 1.0.
+#[must_use]
+#[inline]
+pub fn unit_f32_pair<R: Rng + ?Sized>(rng: &mut R) -> (f32, f32) {
+    let x = rng.next_u64();
+    (
+        unit_f32_from_bits((x >> 32) as u32),
+        unit_f32_from_bits(x as u32),
+    )
 }
 
 /// A uniform f64 in [0, 1) from the top 53 bits of one `next_u64`: `(x >> 11) · 2⁻⁵³`.

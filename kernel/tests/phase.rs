@@ -16,7 +16,8 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use sss_kernel::frame::{unit_or_z, Frame, UNIT_NORM2_TOLERANCE};
 use sss_kernel::phase::{
     hg_eval, hg_eval_from_ends, hg_eval_one_minus_cos, hg_pdf, invert_hg_cos, invert_hg_from_ends,
-    sample_hg, sample_hg_cos, G_LIMIT, XI_MAX,
+    isotropic_with_azimuth, sample_azimuth, sample_azimuth_bits, sample_hg, sample_hg_cos,
+    sample_isotropic, scatter_hg, scatter_hg_with_azimuth, G_LIMIT, XI_MAX,
 };
 use sss_kernel::Vec3;
 
@@ -869,7 +870,7 @@ fn hg_value_stability() {
             0x3f194711,
             0x3fb35c76,
             0x3f56c81a,
-            [0x3dd182d0, 0x3ec765ac, 0x3f6a545c],
+            [0x3dd182d7, 0x3ec765ae, 0x3f6a545c],
             0x3da32baf,
         ),
         (
@@ -902,4 +903,164 @@ fn hg_value_stability() {
         assert_eq!(got, dir, "g = {g}, xi = {xi}: direction");
         assert_eq!(d.pdf.to_bits(), pdf, "g = {g}, xi = {xi}: pdf");
     }
+}
+
+// ---------------------------------------------------------------------------------------
+// The walks' fast paths: octant azimuth, isotropic sampling at g = 0 (issue 7).
+// ---------------------------------------------------------------------------------------
+
+/// Absolute error of sample_azimuth against sin, cos of 2πξ in f64: (π/4)·v rounds by
+/// ≤ 3e-8 in angle and sincosf is < 1 ulp (≤ 6e-8 absolute), so 1.5e-7 holds with margin;
+/// the old φ = 2π·ξ in f32 alone rounded by up to 2.4e-7.
+const AZIMUTH_TOL: f64 = 1.5e-7;
+
+#[test]
+fn azimuth_matches_sin_and_cos_of_two_pi_xi() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
+    // Octant boundaries and their neighbours, then random grid values, then off-grid ones.
+    let mut xis: Vec<f32> = Vec::new();
+    for k in 0..8 {
+        let b = k as f32 / 8.0;
+        xis.extend([b, b + U as f32, (b - U as f32).max(0.0)]);
+    }
+    xis.extend((0..200_000).map(|_| unit_f32(&mut rng)));
+    xis.extend((0..10_000).map(|_| unit_f32(&mut rng) * 1e-3 + 1e-9));
+    xis.push(XI_MAX);
+    for xi in xis {
+        let (s, c) = sample_azimuth(xi);
+        let phi = std::f64::consts::TAU * f64::from(xi);
+        let (es, ec) = (libm::sin(phi), libm::cos(phi));
+        assert!(
+            (f64::from(s) - es).abs() <= AZIMUTH_TOL && (f64::from(c) - ec).abs() <= AZIMUTH_TOL,
+            "xi = {xi}: ({s}, {c}) vs ({es}, {ec})"
+        );
+        let norm2 = f64::from(s) * f64::from(s) + f64::from(c) * f64::from(c);
+        assert!(
+            (norm2 - 1.0).abs() <= 4.0 * U,
+            "xi = {xi}: sin² + cos² = {norm2}"
+        );
+    }
+    assert_eq!(sample_azimuth(0.0), (0.0, 1.0));
+    for bad in [f32::NAN, -1.0, 1.0, f32::INFINITY] {
+        let (s, c) = sample_azimuth(bad);
+        assert!(s.is_finite() && c.is_finite(), "xi = {bad}");
+    }
+}
+
+/// sample_azimuth_bits(m) is sample_azimuth(m·2⁻²⁴) bit for bit, for every 24-bit m
+/// (stride 5 over all 2²⁴, plus every octant edge), and ignores the bits above 24.
+#[test]
+fn azimuth_bits_is_the_azimuth_of_the_grid_value() {
+    let check = |m: u32| {
+        let (a, b) = sample_azimuth_bits(m);
+        let (c, d) = sample_azimuth(m as f32 * U as f32);
+        assert_eq!(
+            (a.to_bits(), b.to_bits()),
+            (c.to_bits(), d.to_bits()),
+            "m = {m}"
+        );
+        assert_eq!(
+            sample_azimuth_bits(m | 0xff00_0000),
+            (a, b),
+            "m = {m}: high bits"
+        );
+    };
+    (0..1 << 24).step_by(5).for_each(check);
+    for k in 0..8_u32 {
+        for m in [k << 21, (k << 21) + 1, ((k + 1) << 21) - 1] {
+            check(m);
+        }
+    }
+}
+
+/// The isotropic sampler is HG at g = 0 in the identity frame: equal to
+/// scatter_hg(0, +z, ξ₁, ξ₂) (up to the sign of a zero), and the `_with_azimuth` forms
+/// are bit for bit the plain ones.
+#[test]
+fn isotropic_is_hg_at_g_zero_around_z() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
+    for _ in 0..100_000 {
+        let (xi1, xi2) = (unit_f32(&mut rng), unit_f32(&mut rng));
+        let d = sample_isotropic(xi1, xi2);
+        let h = scatter_hg(0.0, Vec3::Z, xi1, xi2);
+        assert!(d == h, "xi = ({xi1}, {xi2}): {d} vs {h}");
+        let (s, c) = sample_azimuth(xi2);
+        let w = isotropic_with_azimuth(xi1, s, c);
+        assert_eq!(
+            d.to_array().map(f32::to_bits),
+            w.to_array().map(f32::to_bits)
+        );
+        let norm = libm::sqrt(to_f64(d).iter().map(|x| x * x).sum::<f64>());
+        assert!((norm - 1.0).abs() <= UNIT_TOL, "|ω'| = {norm}");
+        assert_eq!(d.z, 2.0 * xi1 - 1.0, "cos θ = 2ξ₁ − 1 exactly");
+        // And the HG path with a precomputed azimuth is scatter_hg bit for bit.
+        let g = 2.0 * unit_f32(&mut rng) - 1.0;
+        let incoming = random_unit(&mut rng);
+        let a = scatter_hg_with_azimuth(g, incoming, xi1, s, c);
+        let b = scatter_hg(g, incoming, xi1, xi2);
+        assert_eq!(
+            a.to_array().map(f32::to_bits),
+            b.to_array().map(f32::to_bits)
+        );
+    }
+    assert_eq!(sample_isotropic(0.0, 0.3), Vec3::NEG_Z);
+    for bad in [f32::NAN, -1.0, 1.0, f32::INFINITY] {
+        assert!(sample_isotropic(bad, bad).is_finite(), "xi = {bad}");
+    }
+}
+
+/// Moments of the isotropic sampler with a fixed seed: every component has mean 0 and
+/// second moment 1/3, within 4 standard errors of 10⁶ samples (Var x = 1/3, Var x² = 4/45).
+#[test]
+fn isotropic_mean_cosine_vanishes() {
+    let n = 1_000_000;
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(2026);
+    let (mut sum, mut sum2) = ([0.0_f64; 3], [0.0_f64; 3]);
+    for _ in 0..n {
+        let d = to_f64(sample_isotropic(unit_f32(&mut rng), unit_f32(&mut rng)));
+        for k in 0..3 {
+            sum[k] += d[k];
+            sum2[k] += d[k] * d[k];
+        }
+    }
+    let n = n as f64;
+    for k in 0..3 {
+        let mean = sum[k] / n;
+        let second = sum2[k] / n;
+        assert!(
+            mean.abs() < 4.0 * libm::sqrt(1.0 / 3.0 / n),
+            "component {k}: mean {mean}"
+        );
+        assert!(
+            (second - 1.0 / 3.0).abs() < 4.0 * libm::sqrt(4.0 / 45.0 / n),
+            "component {k}: second moment {second}"
+        );
+    }
+}
+
+/// Uniformity over the sphere: 16 bands of equal cos θ by 16 equal azimuth sectors are
+/// 256 cells of equal solid angle; χ² of 2·10⁶ samples with a fixed seed against 255
+/// degrees of freedom (mean 255, sd 22.6) must stay below 255 + 5 sd.
+#[test]
+fn isotropic_is_uniform_chi_square() {
+    let (bands, sectors, n) = (16_usize, 16_usize, 2_000_000_usize);
+    let mut counts = vec![0_u64; bands * sectors];
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+    for _ in 0..n {
+        let d = to_f64(sample_isotropic(unit_f32(&mut rng), unit_f32(&mut rng)));
+        let band = (((d[2] + 1.0) / 2.0 * bands as f64) as usize).min(bands - 1);
+        let phi = libm::atan2(d[1], d[0]).rem_euclid(std::f64::consts::TAU);
+        let sector = ((phi / std::f64::consts::TAU * sectors as f64) as usize).min(sectors - 1);
+        counts[band * sectors + sector] += 1;
+    }
+    let expected = n as f64 / (bands * sectors) as f64;
+    let chi2: f64 = counts
+        .iter()
+        .map(|&c| (c as f64 - expected) * (c as f64 - expected) / expected)
+        .sum();
+    let dof = (bands * sectors - 1) as f64;
+    assert!(
+        chi2 < dof + 5.0 * libm::sqrt(2.0 * dof),
+        "χ² = {chi2} for {dof} dof"
+    );
 }

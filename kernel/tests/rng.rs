@@ -2,7 +2,7 @@
 
 #![allow(clippy::disallowed_methods)] // tests run on std; the libm rule binds the kernel
 
-use sss_kernel::rng::{stream, unit_f32, unit_f64};
+use sss_kernel::rng::{stream, unit_f32, unit_f32_from_bits, unit_f32_pair, unit_f64};
 use sss_kernel::Rng;
 
 #[test]
@@ -68,4 +68,76 @@ fn unit_floats_never_reach_one() {
     // bits used: the top 24 of the u32
     assert_eq!(unit_f32(&mut Fixed(0x0000_00ff)), 0.0);
     assert_eq!(unit_f32(&mut Fixed(0x0000_0100)), 2.0_f32.powi(-24));
+}
+
+/// `unit_f32_pair` takes both 32-bit halves of one `next_u64`: its first value is the
+/// `unit_f32` of the same state (xoshiro256++'s `next_u32` is the high half), its second
+/// the top 24 bits of the low half.
+#[test]
+fn unit_f32_pair_splits_one_u64_into_two_unit_floats() {
+    for index in 0..64 {
+        let mut a = stream(7, index);
+        let mut b = stream(7, index);
+        let mut c = stream(7, index);
+        for _ in 0..64 {
+            let (hi, lo) = unit_f32_pair(&mut a);
+            assert_eq!(hi.to_bits(), unit_f32(&mut b).to_bits());
+            let x = c.next_u64();
+            assert_eq!(hi.to_bits(), unit_f32_from_bits((x >> 32) as u32).to_bits());
+            assert_eq!(lo.to_bits(), unit_f32_from_bits(x as u32).to_bits());
+            assert!((0.0..1.0).contains(&hi) && (0.0..1.0).contains(&lo));
+        }
+    }
+    assert_eq!(unit_f32_from_bits(u32::MAX), 1.0 - 1.0 / 16_777_216.0);
+    assert_eq!(unit_f32_from_bits(0xff), 0.0);
+}
+
+/// The low half is as uniform as the high half: mean ½ and variance 1/12 of 10⁶ low-half
+/// floats within 5 standard errors, and no correlation with the high half beyond that.
+#[test]
+fn unit_f32_pair_low_half_is_uniform_and_uncorrelated() {
+    let n = 1_000_000;
+    let mut s = stream(2026, 0);
+    let (mut sum, mut sum2, mut cross) = (0.0_f64, 0.0_f64, 0.0_f64);
+    for _ in 0..n {
+        let (hi, lo) = unit_f32_pair(&mut s);
+        let (hi, lo) = (f64::from(hi) - 0.5, f64::from(lo) - 0.5);
+        sum += lo;
+        sum2 += lo * lo;
+        cross += hi * lo;
+    }
+    let n = n as f64;
+    // Var(u − ½) = 1/12; Var((u − ½)²) = 1/180; Var((u − ½)(v − ½)) = 1/144.
+    assert!(
+        (sum / n).abs() < 5.0 * (1.0 / 12.0 / n).sqrt(),
+        "mean {}",
+        sum / n
+    );
+    assert!(
+        (sum2 / n - 1.0 / 12.0).abs() < 5.0 * (1.0 / 180.0 / n).sqrt(),
+        "variance {}",
+        sum2 / n
+    );
+    assert!(
+        (cross / n).abs() < 5.0 * (1.0 / 144.0 / n).sqrt(),
+        "covariance {}",
+        cross / n
+    );
+}
+
+/// Value stability of the pair (SPEC §8): the walks' phase ξ come from it.
+#[test]
+fn value_stability_of_unit_f32_pair() {
+    let mut s = stream(2005, 42);
+    let pairs: Vec<(u32, u32)> = (0..2)
+        .map(|_| {
+            let (a, b) = unit_f32_pair(&mut s);
+            (a.to_bits(), b.to_bits())
+        })
+        .collect();
+    // The high halves are the first two `unit_f32` of this stream above (one u64 each).
+    assert_eq!(
+        pairs,
+        [(0x3f6d_75fb, 0x3f75_b23d), (0x3f04_ed35, 0x3f51_16a9)]
+    );
 }

@@ -11,8 +11,8 @@ use crate::fresnel::{fresnel_dielectric, reflect, transmitted, unit_cosine};
 use crate::geometry::Surface;
 use crate::hybrid::{isotropic_source_position, isotropic_weight, IsotropicSource, SwitchRule};
 use crate::medium::Medium;
-use crate::phase::scatter_hg;
-use crate::rng::unit_f32;
+use crate::phase::{isotropic_with_azimuth, sample_azimuth_bits, scatter_hg_with_azimuth};
+use crate::rng::{unit_f32, unit_f32_from_bits};
 
 /// Traces one path. `on_scatter(rng, point, incoming, weight)` runs at every scattering
 /// event that does not switch, before absorption, with the weight that arrived there
@@ -39,6 +39,8 @@ where
     let sigma_t = medium.sigma_t();
     let albedo = medium.albedo();
     let g = medium.g();
+    // Exactly isotropic (g = ±0.0) only: any g ≠ 0 goes through the HG sampler.
+    let isotropic = g == 0.0;
     let inv_eta = 1.0 / medium.eta();
     let matched = medium.eta() == 1.0;
     let core_depth = medium.core_depth();
@@ -172,8 +174,18 @@ where
         }
 
         previous_event = position;
-        let (xi_cos, xi_phi) = (unit_f32(rng), unit_f32(rng));
-        direction = scatter_hg(g, direction, xi_cos, xi_phi);
+        // The two phase ξ of rng::unit_f32_pair: cos θ from the high half of one 64-bit
+        // output, the azimuth from the top 24 bits of its low half (sample_azimuth_bits
+        // gives sample_azimuth of that ξ bit for bit, without the float-to-integer step).
+        let bits = rng.next_u64();
+        let xi_cos = unit_f32_from_bits((bits >> 32) as u32);
+        let (sin_phi, cos_phi) = sample_azimuth_bits((bits as u32) >> 8);
+        direction = if isotropic {
+            // g = 0 exactly: the new direction does not depend on the old one.
+            isotropic_with_azimuth(xi_cos, sin_phi, cos_phi)
+        } else {
+            scatter_hg_with_azimuth(g, direction, xi_cos, sin_phi, cos_phi)
+        };
     };
 
     WalkSummary {

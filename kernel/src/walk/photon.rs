@@ -17,7 +17,8 @@ use crate::medium::Medium;
 ///
 /// Per event it draws, in order: the flight ξ, then the Fresnel ξ if the flight reached
 /// the boundary and 0 < F_r < 1, or, at a scattering event, the roulette ξ (implicit
-/// absorption below the threshold) or the absorption ξ (analog), then the two phase ξ.
+/// absorption below the threshold) or the absorption ξ (analog), then the two phase ξ
+/// (cos θ and azimuth, from one 64-bit output by [`crate::rng::unit_f32_pair`]).
 ///
 /// Returns the events, the outcome and the energy [`Ledger`](super::Ledger), which
 /// balances to rounding. A non-finite or negative start weight is treated as 0.
