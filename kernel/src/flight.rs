@@ -42,6 +42,31 @@ pub fn sample_free_flight(sigma_t: f32, xi: f32) -> f32 {
     }
 }
 
+/// [`sample_free_flight`] of the unit float of a raw 32-bit generator output, bit for bit:
+/// `sample_free_flight(sigma_t, rng::unit_f32_from_bits(bits))`, the walks' hot path.
+///
+/// With m = `bits >> 8`, 1 − ξ = (2²⁴ − m)·2⁻²⁴ is formed exactly in integers, in
+/// [2⁻²⁴, 1], and t = −logf(1 − ξ)/σt: no clamp and no exactness test are needed. t is
+/// finite and ≥ 0 (+0.0 at m = 0, 24 ln 2/σt at m = 2²⁴ − 1); `sigma_t` as in
+/// [`sample_free_flight`] (not > 0 → `f32::MAX`, and a result that would overflow is
+/// `f32::MAX`).
+///
+/// See also [`sample_free_flight`], [`crate::rng::unit_f32_from_bits`].
+#[must_use]
+#[inline]
+pub fn sample_free_flight_bits(sigma_t: f32, bits: u32) -> f32 {
+    if !(sigma_t > 0.0) {
+        return f32::MAX;
+    }
+    let one_minus_xi = (0x0100_0000 - (bits >> 8)) as f32 * (1.0 / 16_777_216.0);
+    let t = -libm::logf(one_minus_xi) / sigma_t;
+    if t < f32::MAX {
+        t + 0.0
+    } else {
+        f32::MAX
+    }
+}
+
 /// Transmittance `T(t) = exp(−σt t)`, in [0, 1]; 1 at t ≤ 0 (NaN t → 1), 0 for t = ∞.
 #[must_use]
 pub fn transmittance(sigma_t: f32, t: f32) -> f32 {

@@ -56,6 +56,49 @@ pub fn unit_or_z(v: Vec3) -> Vec3 {
     Vec3::new(w.x / len, w.y / len, w.z / len)
 }
 
+/// The unit vector at polar angle θ and azimuth φ around the unit vector `n`:
+/// [`Frame::from_normal`]`(n).to_world((sin θ cos φ, sin θ sin φ, cos θ))`, factored so
+/// that no frame is built (the walks' hot path for g ≠ 0).
+///
+/// With s = sign(n.z), a = −1/(s + n.z), p = sin θ cos φ, q = sin θ sin φ and
+/// γ = s·n.x·p + n.y·q, the Duff et al. frame gives exactly (in real arithmetic)
+///
+/// ```text
+/// ω' = (p + n.x·(a·γ + cos θ),  s·q + n.y·(a·γ + cos θ),  n.z·cos θ − γ).
+/// ```
+///
+/// |a| ≤ 1 and |γ| ≤ |sin θ|, so every term is bounded and the result is within a few ulps
+/// of the frame's (measured against it in f64: `kernel/tests/phase.rs`); about 16
+/// operations where the frame and its product take about 35. For |n| = 1 the result is
+/// unit to about 1e-7 when (sin θ, cos θ) and (sin φ, cos φ) are unit pairs.
+///
+/// # Precondition
+/// `n` is unit, as for [`Frame::from_normal`] (not checked; NaN propagates). n = +z gives
+/// (p, q, cos θ) and n = −z gives (p, −q, −cos θ), the frame's axes (x, −y, −z).
+///
+/// See also [`Frame::from_normal`], [`unit_or_z`].
+#[must_use]
+#[inline]
+pub fn spherical_around(
+    n: Vec3,
+    cos_theta: f32,
+    sin_theta: f32,
+    sin_phi: f32,
+    cos_phi: f32,
+) -> Vec3 {
+    // s = copysign(1, n.z) by its bits; s·x below is x with its sign flipped where s < 0.
+    let sign = n.z.to_bits() & 0x8000_0000;
+    let s = f32::from_bits(0x3f80_0000 | sign);
+    let a = -1.0 / (s + n.z);
+    let p = sin_theta * cos_phi;
+    let q = sin_theta * sin_phi;
+    let s_nx = f32::from_bits(n.x.to_bits() ^ sign);
+    let gamma = s_nx * p + n.y * q;
+    let delta = a * gamma + cos_theta;
+    let s_q = f32::from_bits(q.to_bits() ^ sign);
+    Vec3::new(p + n.x * delta, s_q + n.y * delta, n.z * cos_theta - gamma)
+}
+
 /// A right-handed orthonormal frame: `tangent × bitangent = normal`.
 ///
 /// Local coordinates (x, y, z) map to `x·tangent + y·bitangent + z·normal`, so the local

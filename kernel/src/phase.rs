@@ -44,7 +44,7 @@
 
 use glam::Vec3;
 
-use crate::frame::{unit_or_z, Frame};
+use crate::frame::{spherical_around, unit_or_z};
 
 /// The largest |g| the functions accept, 1 − 2⁻²⁴ (the largest f32 below 1,
 /// bits `0x3f7fffff`). Larger |g| (including ±1 and ±∞) is clamped to ±`G_LIMIT`, where
@@ -337,8 +337,9 @@ pub struct PhaseSample {
 /// distribution around `incoming` (SPEC §2).
 ///
 /// cos θ from [`sample_hg_cos`]`(g, xi1)`, φ = 2π·`xi2` (sin φ, cos φ by [`sample_azimuth`]),
-/// and in the frame (t, b, n) = [`Frame::from_direction_or_z`]`(incoming)` (Duff et al.
-/// 2017) `ω' = sin θ·(cos φ·t + sin φ·b) + cos θ·n`, with sin θ = √(sin²θ) from the
+/// and in the frame (t, b, n) = [`crate::frame::Frame::from_direction_or_z`]`(incoming)` (Duff et al.
+/// 2017) `ω' = sin θ·(cos φ·t + sin φ·b) + cos θ·n`, evaluated in the factored form of
+/// [`crate::frame::spherical_around`] (no frame is built), with sin θ = √(sin²θ) from the
 /// sampler's `a·b` (never √(1 − cos²θ)). `pdf` = [`hg_eval_from_ends`] of the sampler's
 /// (1 − cos θ, 1 + cos θ): for g ≥ 0 this is bit for bit
 /// [`hg_eval_one_minus_cos`]`(g, 1 − cos θ)`, accurate at the forward peak; for g < 0 it
@@ -381,9 +382,9 @@ pub fn scatter_hg(g: f32, incoming: Vec3, xi1: f32, xi2: f32) -> Vec3 {
 /// [`sample_azimuth`] or [`sample_azimuth_bits`] return it: bit for bit
 /// `scatter_hg(g, incoming, xi1, xi2)` when `(sin_phi, cos_phi) = sample_azimuth(xi2)`.
 ///
-/// The walks draw the azimuth from raw generator bits ([`sample_azimuth_bits`]), which
-/// skips a float-to-integer conversion and a clamp per event. The pair is used as given:
-/// a pair off the unit circle gives a direction off the unit sphere by as much.
+/// For callers that draw the azimuth themselves, e.g. from raw generator bits with
+/// [`sample_azimuth_bits`] (as [`HgScatter`] does). The pair is used as given: a pair off
+/// the unit circle gives a direction off the unit sphere by as much.
 ///
 /// See also [`scatter_hg`], [`isotropic_with_azimuth`].
 #[must_use]
@@ -398,12 +399,14 @@ pub fn scatter_hg_with_azimuth(
     direction_from_cos(&sample_hg_cos(g, xi1), incoming, sin_phi, cos_phi)
 }
 
-/// ω' = sin θ·(cos φ·t + sin φ·b) + cos θ·n around `incoming`.
+/// ω' = sin θ·(cos φ·t + sin φ·b) + cos θ·n around `incoming`, with (t, b, n) the frame of
+/// [`crate::frame::Frame::from_direction_or_z`], evaluated without building it
+/// ([`spherical_around`]).
 #[inline]
 fn direction_from_cos(s: &HgCosSample, incoming: Vec3, sin_phi: f32, cos_phi: f32) -> Vec3 {
-    let frame = Frame::from_direction_or_z(incoming);
+    let n = unit_or_z(incoming);
     let sin_theta = libm::sqrtf(s.sin2_theta);
-    (frame.tangent * cos_phi + frame.bitangent * sin_phi) * sin_theta + frame.normal * s.cos_theta
+    spherical_around(n, s.cos_theta, sin_theta, sin_phi, cos_phi)
 }
 
 /// π/4 rounded to f32 (bits `0x3f490fdb`, 2.2e-8 above π/4).
@@ -413,13 +416,15 @@ const FRAC_PI_4: f32 = core::f32::consts::FRAC_PI_4;
 ///
 /// With w = 8ξ, octant k = ⌊w⌋ ∈ {0, …, 7} and u = w − k ∈ [0, 1) (both exact), the
 /// angle inside the octant is x = (π/4)·v with v = u for even k and v = 1 − u for odd k
-/// (exact on the 2⁻²⁴ grid of [`crate::rng::unit_f32`]); `libm::sincosf(x)` then runs its
-/// |x| ≤ π/4 kernel with no argument reduction, and φ = kπ/4 + (π/4)u follows from the
+/// (exact on the 2⁻²⁴ grid of [`crate::rng::unit_f32`]); `libm::sinf(x)` then runs its
+/// |x| ≤ π/4 kernel with no argument reduction, cos x = √(1 − sin²x) ≥ 1/√2 (no
+/// cancellation: 1 − sin²x ≥ ½), and φ = kπ/4 + (π/4)u follows from the
 /// exact symmetries of the octants: swap sine and cosine for k ∈ {1, 2, 5, 6}, negate the
 /// sine for k ≥ 4 and the cosine for k ∈ {2, 3, 4, 5}. The only rounding before sincosf
 /// is that of (π/4)·v (≤ 3e-8 in angle, where 2π·ξ in f32 rounds by up to 2.4e-7), so
-/// both values are within about 1e-7 of sin 2πξ and cos 2πξ, and sin² + cos² = 1 to
-/// about 2 ulps.
+/// both values are within about 2 ulps of sin 2πξ and cos 2πξ (measured over every third
+/// ξ of the 2⁻²⁴ grid: 1.2e-7 absolute; the old 2π·ξ in f32 alone rounded φ by up to
+/// 2.4e-7), and |sin² + cos² − 1| ≤ 1e-7.
 ///
 /// # Edge cases
 /// - ξ is clamped to [0, [`XI_MAX`]] (NaN → 0): ξ = 0 gives exactly (0, 1); ξ = ¼, ½, ¾
@@ -455,7 +460,10 @@ fn azimuth_in_octant(k: u32, u: f32) -> (f32, f32) {
     // v = u for even k, 1 − u for odd k, as j + (1 − 2j)·u with j ∈ {0, 1}: exact products.
     let j = (k & 1) as f32;
     let v = j + (1.0 - 2.0 * j) * u;
-    let (s, c) = libm::sincosf(FRAC_PI_4 * v);
+    // 0 ≤ x ≤ π/4: sinf runs its kernel without argument reduction, and cos x ≥ 1/√2 is
+    // √(1 − sin²x) without cancellation (1 − s² ≥ ½), at about half the cost of sincosf.
+    let s = libm::sinf(FRAC_PI_4 * v);
+    let c = libm::sqrtf(1.0 - s * s);
     let (s, c) = (s.to_bits(), c.to_bits());
     // Swap for k ∈ {1, 2, 5, 6}, i.e. bit 0 of (k + 1)/2; by masks, not branches (the
     // octant is random, a branch on it mispredicts half the time).
@@ -535,4 +543,106 @@ pub fn hg_pdf(g: f32, incoming: Vec3, outgoing: Vec3) -> f32 {
     let minus = w - w_out;
     let plus = w + w_out;
     hg_eval_from_ends(g, 0.5 * minus.dot(minus), 0.5 * plus.dot(plus))
+}
+
+/// Henyey-Greenstein scattering for one medium, with everything that depends only on g
+/// computed once: the walks' per-event sampler.
+///
+/// [`HgScatter::scatter_bits`] draws the new direction from one raw 64-bit generator
+/// output and gives exactly what [`scatter_hg`] gives for the two unit floats of
+/// [`crate::rng::unit_f32_pair`] (bit for bit), or, when g is exactly 0,
+/// [`sample_isotropic`] of them (the same distribution, no frame). What it saves per event:
+/// the clamps of g and ξ, the terms 1 ± |g|, the sign test of g, the subtraction 1 − ξ
+/// (formed exactly in integers) and the float-to-integer step of the azimuth.
+///
+/// See also [`scatter_hg`], [`sample_isotropic`], [`sample_azimuth_bits`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HgScatter {
+    /// g clamped as in [`sample_hg_cos`].
+    g: f32,
+    /// |g|, 1 − |g| and 1 + |g|: the forward sampler's constants.
+    h: f32,
+    one_minus_h: f32,
+    one_plus_h: f32,
+}
+
+impl HgScatter {
+    /// The sampler for anisotropy `g`, clamped to ±[`G_LIMIT`] (NaN → 0) as everywhere in
+    /// this module.
+    #[must_use]
+    pub fn new(g: f32) -> Self {
+        let g = clamp_g(g);
+        // For g ≥ 0 (−0.0 included) sample_hg_cos runs ends_forward(g, …), else
+        // ends_forward(−g, …) mirrored: h is the g that ends_forward sees.
+        let h = if g >= 0.0 { g } else { -g };
+        Self {
+            g,
+            h,
+            one_minus_h: 1.0 - h,
+            one_plus_h: 1.0 + h,
+        }
+    }
+
+    /// The clamped g.
+    #[must_use]
+    pub fn g(&self) -> f32 {
+        self.g
+    }
+
+    /// Whether g is exactly 0 (±0.0), where [`HgScatter::scatter_bits`] samples the sphere
+    /// uniformly without looking at the incoming direction.
+    #[must_use]
+    pub fn is_isotropic(&self) -> bool {
+        self.g == 0.0
+    }
+
+    /// The new propagation direction after scattering from `incoming`, from one 64-bit
+    /// generator output `bits`: ξ₁ = (bits >> 40)·2⁻²⁴ (cos θ) and ξ₂ = the top 24 bits of
+    /// the low half (the azimuth), the pair of [`crate::rng::unit_f32_pair`].
+    ///
+    /// For g ≠ 0 this is bit for bit `scatter_hg(g, incoming, ξ₁, ξ₂)`; for g = 0 (exactly)
+    /// it is `sample_isotropic(ξ₁, ξ₂)`, which has the same (uniform) distribution and
+    /// ignores `incoming`. Always finite; unit within 1e-6 when `incoming` is unit within
+    /// [`crate::frame::UNIT_NORM2_TOLERANCE`] (otherwise normalised first, as in
+    /// [`scatter_hg`]).
+    #[must_use]
+    #[inline]
+    pub fn scatter_bits(&self, incoming: Vec3, bits: u64) -> Vec3 {
+        let m = (bits >> 40) as u32;
+        let (sin_phi, cos_phi) = sample_azimuth_bits((bits as u32) >> 8);
+        // ξ = m·2⁻²⁴ and 1 − ξ = (2²⁴ − m)·2⁻²⁴, both exact (as 1.0 − ξ is on the grid).
+        let xi = m as f32 * (1.0 / 16_777_216.0);
+        if self.g == 0.0 {
+            return isotropic_with_azimuth(xi, sin_phi, cos_phi);
+        }
+        let one_minus_xi = (0x0100_0000 - m) as f32 * (1.0 / 16_777_216.0);
+        let (a, b) = if self.g >= 0.0 {
+            self.ends_forward(xi, one_minus_xi)
+        } else {
+            let (a_mirror, b_mirror) = self.ends_forward(one_minus_xi, xi);
+            (b_mirror, a_mirror)
+        };
+        let a = a.min(2.0);
+        let b = b.min(2.0);
+        let s = HgCosSample {
+            cos_theta: if a <= 1.0 { 1.0 - a } else { b - 1.0 },
+            one_minus_cos: a,
+            one_plus_cos: b,
+            sin2_theta: a * b,
+        };
+        direction_from_cos(&s, incoming, sin_phi, cos_phi)
+    }
+
+    /// [`ends_forward`] with the constants of h precomputed: the same operations in the
+    /// same order, hence the same bits.
+    #[inline]
+    fn ends_forward(&self, x: f32, y: f32) -> (f32, f32) {
+        let hx = self.h * x;
+        let d = self.one_minus_h + 2.0 * hx;
+        let s = self.one_minus_h / d;
+        let t = self.one_plus_h / d;
+        let a = (2.0 * y * s) * (s * (1.0 + hx));
+        let b = (2.0 * x * t) * (t * (self.one_minus_h + hx));
+        (a, b)
+    }
 }

@@ -2,8 +2,10 @@
 
 #![allow(clippy::disallowed_methods)] // tests run on std; the libm rule binds the kernel
 
-use sss_kernel::flight::{free_flight_pdf, invert_free_flight, sample_free_flight, transmittance};
-use sss_kernel::rng::{stream, unit_f32};
+use sss_kernel::flight::{
+    free_flight_pdf, invert_free_flight, sample_free_flight, sample_free_flight_bits, transmittance,
+};
+use sss_kernel::rng::{stream, unit_f32, unit_f32_from_bits};
 
 #[test]
 fn free_flight_is_finite_at_both_ends_of_xi() {
@@ -71,7 +73,10 @@ fn free_flight_is_accurate_on_and_off_the_grid() {
         if exact == 0.0 {
             assert_eq!(t, 0.0);
         } else {
-            assert!(((t - exact) / exact).abs() <= tol, "xi = {xi:e}: {t:e} vs {exact:e}");
+            assert!(
+                ((t - exact) / exact).abs() <= tol,
+                "xi = {xi:e}: {t:e} vs {exact:e}"
+            );
         }
     };
     let mut rng = stream(3, 0);
@@ -82,4 +87,21 @@ fn free_flight_is_accurate_on_and_off_the_grid() {
     }
     assert!(sample_free_flight(1.0, 1e-10) > 0.0);
     (1..64).for_each(|k| check(k as f32 / 64.0 + 1e-12));
+}
+
+/// The walks' form from raw bits is sample_free_flight of the unit float, bit for bit
+/// (stride 3 over every 24-bit m, three σt, junk in the low 8 bits).
+#[test]
+fn free_flight_bits_is_free_flight_of_the_unit_float() {
+    for sigma_t in [1.0_f32, 0.37, 1e3] {
+        for m in (0_u32..1 << 24).step_by(3).chain([1, (1 << 24) - 1]) {
+            let bits = (m << 8) | (m & 0xff);
+            let a = sample_free_flight_bits(sigma_t, bits);
+            let b = sample_free_flight(sigma_t, unit_f32_from_bits(bits));
+            assert_eq!(a.to_bits(), b.to_bits(), "sigma_t {sigma_t}, m {m}");
+        }
+    }
+    assert_eq!(sample_free_flight_bits(1.0, 0).to_bits(), 0.0_f32.to_bits());
+    assert_eq!(sample_free_flight_bits(0.0, 5), f32::MAX);
+    assert_eq!(sample_free_flight_bits(1e-38, u32::MAX), f32::MAX);
 }

@@ -13,11 +13,11 @@
 
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
-use sss_kernel::frame::{unit_or_z, Frame, UNIT_NORM2_TOLERANCE};
+use sss_kernel::frame::{spherical_around, unit_or_z, Frame, UNIT_NORM2_TOLERANCE};
 use sss_kernel::phase::{
     hg_eval, hg_eval_from_ends, hg_eval_one_minus_cos, hg_pdf, invert_hg_cos, invert_hg_from_ends,
     isotropic_with_azimuth, sample_azimuth, sample_azimuth_bits, sample_hg, sample_hg_cos,
-    sample_isotropic, scatter_hg, scatter_hg_with_azimuth, G_LIMIT, XI_MAX,
+    sample_isotropic, scatter_hg, scatter_hg_with_azimuth, HgScatter, G_LIMIT, XI_MAX,
 };
 use sss_kernel::Vec3;
 
@@ -840,7 +840,7 @@ fn hg_value_stability() {
             0x3d31ccd2,
             0x3ffa7199,
             0x3dadf0eb,
-            [0x3eaa8a2c, 0xbf4e5c4e, 0x3efa714d],
+            [0x3eaa8a2c, 0xbf4e5c4e, 0x3efa714c],
             0x3f13eea2,
         ),
         (
@@ -860,7 +860,7 @@ fn hg_value_stability() {
             0x3ff1eb87,
             0x3de147af,
             0x3e54e3bf,
-            [0xbf01dc85, 0x3e36674a, 0xbf57da68],
+            [0xbf01dc85, 0x3e366744, 0xbf57da68],
             0x3e8d7896,
         ),
         (
@@ -870,7 +870,7 @@ fn hg_value_stability() {
             0x3f194711,
             0x3fb35c76,
             0x3f56c81a,
-            [0x3dd182d7, 0x3ec765ae, 0x3f6a545c],
+            [0x3dd182d8, 0x3ec765af, 0x3f6a545c],
             0x3da32baf,
         ),
         (
@@ -910,8 +910,8 @@ fn hg_value_stability() {
 // ---------------------------------------------------------------------------------------
 
 /// Absolute error of sample_azimuth against sin, cos of 2πξ in f64: (π/4)·v rounds by
-/// ≤ 3e-8 in angle and sincosf is < 1 ulp (≤ 6e-8 absolute), so 1.5e-7 holds with margin;
-/// the old φ = 2π·ξ in f32 alone rounded by up to 2.4e-7.
+/// ≤ 3e-8 in angle, sinf is < 1 ulp and √(1 − s²) adds about 1 ulp (measured 1.2e-7 over
+/// every third grid ξ); the old φ = 2π·ξ in f32 alone rounded by up to 2.4e-7.
 const AZIMUTH_TOL: f64 = 1.5e-7;
 
 #[test]
@@ -1063,4 +1063,86 @@ fn isotropic_is_uniform_chi_square() {
         chi2 < dof + 5.0 * libm::sqrt(2.0 * dof),
         "χ² = {chi2} for {dof} dof"
     );
+}
+
+/// HgScatter::scatter_bits is scatter_hg of the pair of unit floats of the same 64-bit
+/// output, bit for bit, for g ≠ 0 (both signs, tiny and extreme |g| included), and
+/// sample_isotropic of them at g = ±0.0.
+#[test]
+fn hg_scatter_bits_is_scatter_hg_of_the_unit_pair() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(99);
+    let gs = [
+        0.9_f32, -0.9, 0.5, 1e-7, -1e-7, 1e-3, -0.999, 0.999_999, G_LIMIT, -G_LIMIT, 0.0, -0.0,
+    ];
+    for g in gs {
+        let phase = HgScatter::new(g);
+        assert_eq!(phase.is_isotropic(), g == 0.0);
+        for _ in 0..20_000 {
+            let bits = rng.next_u64();
+            let xi1 = ((bits >> 40) as f32) * U as f32;
+            let xi2 = (((bits as u32) >> 8) as f32) * U as f32;
+            let incoming = random_unit(&mut rng);
+            let got = phase.scatter_bits(incoming, bits);
+            let want = if g == 0.0 {
+                sample_isotropic(xi1, xi2)
+            } else {
+                scatter_hg(g, incoming, xi1, xi2)
+            };
+            assert_eq!(
+                got.to_array().map(f32::to_bits),
+                want.to_array().map(f32::to_bits),
+                "g = {g}, bits = {bits:#x}"
+            );
+        }
+    }
+    // Edge bits: ξ₁ = 0 and the largest ξ₁, for both signs of g.
+    for g in [0.7_f32, -0.7] {
+        let phase = HgScatter::new(g);
+        for bits in [0_u64, u64::MAX, 0xffff_ff00_0000_0000, 0xff] {
+            let v = phase.scatter_bits(Vec3::new(0.0, 0.6, 0.8), bits);
+            assert!(v.is_finite(), "g = {g}, bits = {bits:#x}");
+        }
+    }
+    assert_eq!(HgScatter::new(f32::NAN).g(), 0.0);
+    assert_eq!(HgScatter::new(2.0).g(), G_LIMIT);
+}
+
+/// The factored rotation against the Duff frame it factors, in f64: for random unit n and
+/// angles, |spherical_around − frame.to_world| ≤ 4e-7 per component (each form rounds a
+/// handful of bounded terms, ≤ 2 ulps of 1 each; measured 1.9e-7), and the result is unit
+/// within 1e-6.
+#[test]
+fn spherical_around_matches_the_frame() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(314);
+    let mut worst = 0.0_f64;
+    let mut normals: Vec<Vec3> = (0..200_000).map(|_| random_unit(&mut rng)).collect();
+    normals.extend([
+        Vec3::Z,
+        Vec3::NEG_Z,
+        Vec3::X,
+        Vec3::Y,
+        Vec3::new(0.0, 0.6, -0.8),
+    ]);
+    for n in normals {
+        let cos_theta = 2.0 * unit_f32(&mut rng) - 1.0;
+        let sin_theta = libm::sqrtf((1.0 - cos_theta) * (1.0 + cos_theta));
+        let (sin_phi, cos_phi) = sample_azimuth(unit_f32(&mut rng));
+        let got = to_f64(spherical_around(n, cos_theta, sin_theta, sin_phi, cos_phi));
+        // The frame's product in f64 from the f32 frame vectors.
+        let f = Frame::from_normal(n);
+        let (t, b, nn) = (to_f64(f.tangent), to_f64(f.bitangent), to_f64(f.normal));
+        let (p, q) = (
+            f64::from(sin_theta) * f64::from(cos_phi),
+            f64::from(sin_theta) * f64::from(sin_phi),
+        );
+        for k in 0..3 {
+            let want = p * t[k] + q * b[k] + f64::from(cos_theta) * nn[k];
+            worst = worst.max((got[k] - want).abs());
+        }
+        let norm = libm::sqrt(got.iter().map(|x| x * x).sum::<f64>());
+        assert!((norm - 1.0).abs() <= UNIT_TOL, "n = {n}: |ω'| = {norm}");
+    }
+    assert!(worst <= 4e-7, "largest component difference {worst:e}");
+    let v = spherical_around(Vec3::NEG_Z, 0.6, 0.8, 1.0, 0.0);
+    assert_eq!(v, Vec3::new(0.0, -0.8, -0.6));
 }

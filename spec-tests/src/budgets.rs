@@ -155,7 +155,7 @@ pub const BUDGETS: &[Budget] = &[
         measure: Relative,
         max: 3.0 * HALF_ULP_F32,
         measured: 8.0e-8,
-        why: "−log1pf(−ξ)/σt: libm's log1pf (< 1 ulp) and one division",
+        why: "−ln(1 − ξ)/σt: libm's logf(1 − ξ) where 1 − ξ is exact (the unit_f32 grid, ξ ≥ ½), else log1pf(−ξ), both < 1 ulp, and one division",
     },
     // ---- SPEC §4: Fresnel ----
     Budget {

@@ -5,14 +5,14 @@ use glam::Vec3;
 use rand_core::Rng;
 
 use super::{Absorption, Ledger, Method, Outcome, PathStart, Tally, WalkConfig, WalkSummary};
-use crate::flight::sample_free_flight;
+use crate::flight::sample_free_flight_bits;
 use crate::frame::unit_or_z;
 use crate::fresnel::{fresnel_dielectric, reflect, transmitted, unit_cosine};
 use crate::geometry::Surface;
 use crate::hybrid::{isotropic_source_position, isotropic_weight, IsotropicSource, SwitchRule};
 use crate::medium::Medium;
-use crate::phase::{isotropic_with_azimuth, sample_azimuth_bits, scatter_hg_with_azimuth};
-use crate::rng::{unit_f32, unit_f32_from_bits};
+use crate::phase::HgScatter;
+use crate::rng::unit_f32;
 
 /// Traces one path. `on_scatter(rng, point, incoming, weight)` runs at every scattering
 /// event that does not switch, before absorption, with the weight that arrived there
@@ -38,9 +38,8 @@ where
 {
     let sigma_t = medium.sigma_t();
     let albedo = medium.albedo();
-    let g = medium.g();
     // Exactly isotropic (g = ±0.0) only: any g ≠ 0 goes through the HG sampler.
-    let isotropic = g == 0.0;
+    let phase = HgScatter::new(medium.g());
     let inv_eta = 1.0 / medium.eta();
     let matched = medium.eta() == 1.0;
     let core_depth = medium.core_depth();
@@ -74,7 +73,7 @@ where
             ledger.truncated += f64::from(weight);
             break Outcome::Truncated;
         }
-        let distance = sample_free_flight(sigma_t, unit_f32(rng));
+        let distance = sample_free_flight_bits(sigma_t, rng.next_u32());
 
         if let Some(hit) = surface.intersect(position, direction, distance) {
             // Probabilistic Fresnel (SPEC §4): reflect with F_r(1/η, cos_i), else leave.
@@ -174,18 +173,9 @@ where
         }
 
         previous_event = position;
-        // The two phase ξ of rng::unit_f32_pair: cos θ from the high half of one 64-bit
-        // output, the azimuth from the top 24 bits of its low half (sample_azimuth_bits
-        // gives sample_azimuth of that ξ bit for bit, without the float-to-integer step).
-        let bits = rng.next_u64();
-        let xi_cos = unit_f32_from_bits((bits >> 32) as u32);
-        let (sin_phi, cos_phi) = sample_azimuth_bits((bits as u32) >> 8);
-        direction = if isotropic {
-            // g = 0 exactly: the new direction does not depend on the old one.
-            isotropic_with_azimuth(xi_cos, sin_phi, cos_phi)
-        } else {
-            scatter_hg_with_azimuth(g, direction, xi_cos, sin_phi, cos_phi)
-        };
+        // Both phase ξ from one 64-bit output (the pair of rng::unit_f32_pair); at g = 0
+        // exactly the new direction does not depend on the old one (no frame).
+        direction = phase.scatter_bits(direction, rng.next_u64());
     };
 
     WalkSummary {
