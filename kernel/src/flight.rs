@@ -58,7 +58,8 @@ pub fn sample_free_flight_bits(sigma_t: f32, bits: u32) -> f32 {
     if !(sigma_t > 0.0) {
         return f32::MAX;
     }
-    let one_minus_xi = (0x0100_0000 - (bits >> 8)) as f32 * (1.0 / 16_777_216.0);
+    // 2²⁴ − m ∈ [1, 2²⁴] converts exactly through i32 (one instruction on x86).
+    let one_minus_xi = (0x0100_0000 - (bits >> 8)) as i32 as f32 * (1.0 / 16_777_216.0);
     let t = -libm::logf(one_minus_xi) / sigma_t;
     if t < f32::MAX {
         t + 0.0

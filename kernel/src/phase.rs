@@ -451,7 +451,14 @@ pub fn sample_azimuth(xi: f32) -> (f32, f32) {
 #[inline]
 pub fn sample_azimuth_bits(bits: u32) -> (f32, f32) {
     let m = bits & 0x00ff_ffff;
-    azimuth_in_octant(m >> 21, (m & 0x001f_ffff) as f32 * (1.0 / 2_097_152.0))
+    let k = m >> 21;
+    let r = m & 0x001f_ffff;
+    // v = u = r·2⁻²¹ for even k and 1 − u = (2²¹ − r)·2⁻²¹ for odd k, formed in integers:
+    // 2²¹ − r = (r ^ (2²¹ − 1)) + 1. The same values as azimuth_in_octant's float form
+    // (both exact), and r < 2²² converts exactly through i32 (one instruction on x86).
+    let odd = k & 1;
+    let r_v = (r ^ (0u32.wrapping_sub(odd) & 0x001f_ffff)) + odd;
+    octant_from_v(k, r_v as i32 as f32 * (1.0 / 2_097_152.0))
 }
 
 /// (sin φ, cos φ) for φ = (π/4)(k + u), k ∈ {0, …, 7}, u ∈ [0, 1) (see [`sample_azimuth`]).
@@ -459,7 +466,12 @@ pub fn sample_azimuth_bits(bits: u32) -> (f32, f32) {
 fn azimuth_in_octant(k: u32, u: f32) -> (f32, f32) {
     // v = u for even k, 1 − u for odd k, as j + (1 − 2j)·u with j ∈ {0, 1}: exact products.
     let j = (k & 1) as f32;
-    let v = j + (1.0 - 2.0 * j) * u;
+    octant_from_v(k, j + (1.0 - 2.0 * j) * u)
+}
+
+/// (sin φ, cos φ) for octant k and x = (π/4)·v, v ∈ [0, 1] (see [`sample_azimuth`]).
+#[inline]
+fn octant_from_v(k: u32, v: f32) -> (f32, f32) {
     // 0 ≤ x ≤ π/4: sinf runs its kernel without argument reduction, and cos x ≥ 1/√2 is
     // √(1 − sin²x) without cancellation (1 − s² ≥ ½), at about half the cost of sincosf.
     let s = libm::sinf(FRAC_PI_4 * v);
@@ -608,7 +620,8 @@ impl HgScatter {
     #[must_use]
     #[inline]
     pub fn scatter_bits(&self, incoming: Vec3, bits: u64) -> Vec3 {
-        let m = (bits >> 40) as u32;
+        // m < 2²⁴ and 2²⁴ − m ≤ 2²⁴ convert exactly through i32 (one instruction on x86).
+        let m = (bits >> 40) as i32;
         let (sin_phi, cos_phi) = sample_azimuth_bits((bits as u32) >> 8);
         // ξ = m·2⁻²⁴ and 1 − ξ = (2²⁴ − m)·2⁻²⁴, both exact (as 1.0 − ξ is on the grid).
         let xi = m as f32 * (1.0 / 16_777_216.0);
