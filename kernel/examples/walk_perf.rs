@@ -1,0 +1,96 @@
+//! The kernel-walk benchmark of issue 7 (BENCHMARKS.md, "Kernel walk"): photons on E1 (a
+//! half-space, normal incidence, η = 1, σt = 1), pure Monte Carlo or hybrid, one thread,
+//! implicit capture with MCML's roulette (weight 1e-4, survival 0.1).
+//!
+//! ```text
+//! cargo build --release -p sss-kernel --example walk_perf
+//! target/release/examples/walk_perf <σs/σa> <g> mc|hybrid <photons>
+//! valgrind --tool=callgrind target/release/examples/walk_perf 100 0 mc 20000
+//! ```
+//!
+//! Prints the total reflectance with its standard error, the scattering events (exact, for
+//! instructions per event under callgrind) and photons and events per second (wall clock,
+//! noisy on a shared machine). `SEED` in the environment sets the global seed (default 1);
+//! photon i draws from `rng::stream(SEED, i)`.
+
+use std::time::Instant;
+
+use sss_kernel::geometry::{HalfSpace, SurfacePoint};
+use sss_kernel::hybrid::{IsotropicSource, SourcePlacement};
+use sss_kernel::walk::{photon_walk, refract_in, Method, PathStart, Tally, WalkConfig};
+use sss_kernel::{rng, Medium, Vec3};
+
+/// Weight that leaves, plus w_iso at a switch (the hybrid's dipole share is not evaluated:
+/// the benchmark times the walk).
+struct Weight(f64);
+
+impl Tally for Weight {
+    fn exit(&mut self, _: Vec3, _: Vec3, weight: f32) {
+        self.0 += f64::from(weight);
+    }
+    fn switch(&mut self, source: &IsotropicSource) {
+        self.0 += f64::from(source.weight);
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if args.len() != 5 {
+        eprintln!("usage: walk_perf <sigma_s/sigma_a> <g> mc|hybrid <photons>");
+        std::process::exit(2);
+    }
+    let ratio: f32 = args[1].parse().expect("σs/σa");
+    let g: f32 = args[2].parse().expect("g");
+    let hybrid = args[3] == "hybrid";
+    let photons: u64 = args[4].parse().expect("photons");
+    let seed: u64 = std::env::var("SEED").map_or(1, |v| v.parse().expect("SEED"));
+
+    let medium = Medium::new(1.0 / (1.0 + ratio), ratio / (1.0 + ratio), g, 1.0).expect("medium");
+    let entry = refract_in(Vec3::NEG_Z, Vec3::Z, 1.0);
+    let start = PathStart {
+        entry: SurfacePoint {
+            point: Vec3::ZERO,
+            normal: Vec3::Z,
+            distance: 0.0,
+        },
+        direction: entry.direction,
+        weight: entry.transmittance,
+    };
+    let config = WalkConfig::with_method(if hybrid {
+        Method::Hybrid(SourcePlacement::Paper)
+    } else {
+        Method::MonteCarlo
+    });
+
+    let mut tally = Weight(0.0);
+    let (mut events, mut sum, mut sum2) = (0_u64, 0.0_f64, 0.0_f64);
+    let t0 = Instant::now();
+    for i in 0..photons {
+        let before = tally.0;
+        let summary = photon_walk(
+            &medium,
+            &HalfSpace,
+            &config,
+            &start,
+            &mut tally,
+            &mut rng::stream(seed, i),
+        );
+        events += u64::from(summary.events);
+        let w = tally.0 - before;
+        sum += w;
+        sum2 += w * w;
+    }
+    let seconds = t0.elapsed().as_secs_f64();
+    let n = photons as f64;
+    let mean = sum / n;
+    let stderr = libm::sqrt((sum2 / n - mean * mean) / (n - 1.0));
+    println!("R {mean:.6} +- {stderr:.6}");
+    println!("events {events}");
+    println!(
+        "ratio {ratio} g {g} {}: {:.0} photons/s, {:.2} events/photon, {:.1} M events/s",
+        args[3],
+        n / seconds,
+        events as f64 / n,
+        events as f64 / seconds / 1e6
+    );
+}
