@@ -10,6 +10,7 @@
 ///
 /// See also [`transmittance`] and [`free_flight_pdf`].
 #[must_use]
+#[inline]
 pub fn sample_free_flight(sigma_t: f32, xi: f32) -> f32 {
     if !(sigma_t > 0.0) {
         return f32::MAX;
@@ -24,7 +25,42 @@ pub fn sample_free_flight(sigma_t: f32, xi: f32) -> f32 {
     } else {
         0.0
     };
-    let t = -libm::log1pf(-xi) / sigma_t;
+    // On the 2⁻²⁴ grid of `rng::unit_f32` (and for every ξ ≥ ½, by Sterbenz) 1 − ξ is exact,
+    // and libm's logf of it is as accurate as log1pf(−ξ) (< 1 ulp) at half the cost. Off
+    // the grid 1 − ξ rounds, which would lose the digits of a small ξ: use log1pf there.
+    let u = 1.0 - xi;
+    let log_u = if 1.0 - u == xi {
+        libm::logf(u)
+    } else {
+        libm::log1pf(-xi)
+    };
+    let t = -log_u / sigma_t;
+    if t < f32::MAX {
+        t + 0.0
+    } else {
+        f32::MAX
+    }
+}
+
+/// [`sample_free_flight`] of the unit float of a raw 32-bit generator output, bit for bit:
+/// `sample_free_flight(sigma_t, rng::unit_f32_from_bits(bits))`, the walks' hot path.
+///
+/// With m = `bits >> 8`, 1 − ξ = (2²⁴ − m)·2⁻²⁴ is formed exactly in integers, in
+/// [2⁻²⁴, 1], and t = −logf(1 − ξ)/σt: no clamp and no exactness test are needed. t is
+/// finite and ≥ 0 (+0.0 at m = 0, 24 ln 2/σt at m = 2²⁴ − 1); `sigma_t` as in
+/// [`sample_free_flight`] (not > 0 → `f32::MAX`, and a result that would overflow is
+/// `f32::MAX`).
+///
+/// See also [`sample_free_flight`], [`crate::rng::unit_f32_from_bits`].
+#[must_use]
+#[inline]
+pub fn sample_free_flight_bits(sigma_t: f32, bits: u32) -> f32 {
+    if !(sigma_t > 0.0) {
+        return f32::MAX;
+    }
+    // 2²⁴ − m ∈ [1, 2²⁴] converts exactly through i32 (one instruction on x86).
+    let one_minus_xi = (0x0100_0000 - (bits >> 8)) as i32 as f32 * (1.0 / 16_777_216.0);
+    let t = -libm::logf(one_minus_xi) / sigma_t;
     if t < f32::MAX {
         t + 0.0
     } else {
