@@ -57,6 +57,7 @@
 
 use sss_kernel::geometry::{Surface, SurfacePoint};
 use sss_kernel::Vec3;
+use wide::{f32x4, CmpLe};
 
 use super::{Aabb, Mesh};
 
@@ -140,37 +141,41 @@ const EMPTY_NODE: Node = Node {
 };
 
 /// A 4-wide node: the boxes of up to four children in SoA order (so that one pass of
-/// four-lane arithmetic tests them all), and for each child either a node index
-/// (`count == 0`), a run of `count` triangles from `child` in leaf order, or nothing
-/// (`count == EMPTY`). 128 bytes, two cache lines.
+/// four-lane SIMD arithmetic tests them all), and for each child a [`link`]: a node index
+/// or a run of triangles in leaf order. `valid` has a bit for each used lane. 128 bytes,
+/// two cache lines.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
 struct Node4 {
-    min_x: [f32; 4],
-    min_y: [f32; 4],
-    min_z: [f32; 4],
-    max_x: [f32; 4],
-    max_y: [f32; 4],
-    max_z: [f32; 4],
-    child: [u32; 4],
-    count: [u32; 4],
+    min_x: f32x4,
+    min_y: f32x4,
+    min_z: f32x4,
+    max_x: f32x4,
+    max_y: f32x4,
+    max_z: f32x4,
+    link: [u32; 4],
+    valid: u32,
 }
 
-/// `Node4::count` of an unused lane.
-const EMPTY: u32 = u32::MAX;
+/// A child link: `index << LINK_BITS | count`, where `count == 0` names the node `index`
+/// and `count > 0` the `count` triangles from `index` in leaf order (at most
+/// [`MAX_LEAF`] < 2^`LINK_BITS`).
+const LINK_BITS: u32 = 3;
+const LINK_COUNT: u32 = (1 << LINK_BITS) - 1;
+/// Largest node or triangle index a link can hold.
+const MAX_LINK_INDEX: usize = (u32::MAX >> LINK_BITS) as usize;
 
-/// Unused lanes have the box {(+∞, +∞, +∞)}: no ray with t_min > −∞ enters it (the slab
-/// test gives an entry of +∞ or an exit of −∞) and its squared distance is +∞, so the
-/// queries (which keep their bounds finite) never select it and need no lane mask.
+/// Unused lanes have the box {(+∞, +∞, +∞)} (squared distance +∞) and are masked out by
+/// `valid`.
 const EMPTY_NODE4: Node4 = Node4 {
-    min_x: [f32::INFINITY; 4],
-    min_y: [f32::INFINITY; 4],
-    min_z: [f32::INFINITY; 4],
-    max_x: [f32::INFINITY; 4],
-    max_y: [f32::INFINITY; 4],
-    max_z: [f32::INFINITY; 4],
-    child: [0; 4],
-    count: [EMPTY; 4],
+    min_x: f32x4::new([f32::INFINITY; 4]),
+    min_y: f32x4::new([f32::INFINITY; 4]),
+    min_z: f32x4::new([f32::INFINITY; 4]),
+    max_x: f32x4::new([f32::INFINITY; 4]),
+    max_y: f32x4::new([f32::INFINITY; 4]),
+    max_z: f32x4::new([f32::INFINITY; 4]),
+    link: [0; 4],
+    valid: 0,
 };
 
 /// The BVH. Built once from a mesh; queries take `&self` and are thread-safe.
@@ -189,25 +194,16 @@ pub struct Bvh {
     depth: usize,
 }
 
-/// A traversal stack entry: a node (`count == 0`) or a leaf's triangles, with the entry
-/// distance (ray parameter, or squared distance for point queries) used to skip it.
-#[derive(Clone, Copy)]
-struct Entry {
-    key: f32,
-    index: u32,
-    count: u32,
-}
-
-const NO_ENTRY: Entry = Entry {
-    key: 0.0,
-    index: 0,
-    count: 0,
-};
+/// A traversal stack entry: the entry distance (ray parameter, or squared distance for
+/// point queries) used to skip it, and a child link. 8 bytes.
+type Entry = (f32, u32);
 
 /// Per-ray constants.
 struct RayData {
     o: [f32; 3],
-    inv: [f32; 3],
+    /// The origin and inverse direction, each component splatted over four lanes.
+    o4: [f32x4; 3],
+    inv4: [f32x4; 3],
     /// Shear constants of the watertight test (for the axis `kz` of the largest |d|).
     sx: f32,
     sy: f32,
@@ -221,128 +217,76 @@ impl RayData {
         let d = d.to_array();
         let (kx, ky) = ((kz + 1) % 3, (kz + 2) % 3);
         let sz = 1.0 / d[kz];
+        let o = o.to_array();
         Self {
-            o: o.to_array(),
-            inv: [inv(d[0]), inv(d[1]), inv(d[2])],
+            o,
+            o4: o.map(f32x4::splat),
+            inv4: d.map(|x| f32x4::splat(inv(x))),
             sx: d[kx] * sz,
             sy: d[ky] * sz,
             sz,
         }
     }
 
-    /// Entry distances into the four boxes of a node, clipped to [t_min, t_max], and
-    /// which lanes are hit (valid children only). Four-lane arithmetic that the compiler
-    /// vectorises.
+    /// Entry distances into the four boxes of a node, clipped below to t_min, and the bit
+    /// mask of the valid lanes whose clipped interval [entry, min(exit, t_max)] is not
+    /// empty. `min`/`max` are SSE's `minps`/`maxps` (`a < b ? a : b`), lane for lane the
+    /// same operations as a scalar `if a < b { a } else { b }`.
     #[inline(always)]
-    fn slab4(&self, n: &Node4, t_min: f32, t_max: f32) -> ([f32; 4], [bool; 4]) {
-        let mut near = [0.0_f32; 4];
-        let mut hit = [false; 4];
-        for i in 0..4 {
-            let tx0 = (n.min_x[i] - self.o[0]) * self.inv[0];
-            let tx1 = (n.max_x[i] - self.o[0]) * self.inv[0];
-            let ty0 = (n.min_y[i] - self.o[1]) * self.inv[1];
-            let ty1 = (n.max_y[i] - self.o[1]) * self.inv[1];
-            let tz0 = (n.min_z[i] - self.o[2]) * self.inv[2];
-            let tz1 = (n.max_z[i] - self.o[2]) * self.inv[2];
-            let tn = fmax(
-                fmax(fmin(tx0, tx1), fmin(ty0, ty1)),
-                fmax(fmin(tz0, tz1), t_min),
-            );
-            let tf = fmin(fmin(fmax(tx0, tx1), fmax(ty0, ty1)), fmax(tz0, tz1));
-            // Grown by the rounding of both ends, whatever their signs (t_min may be < 0).
-            let tf = tf + (tf.abs() + tn.abs()) * ROBUST_MARGIN;
-            near[i] = tn;
-            hit[i] = tn <= fmin(tf, t_max);
-        }
-        (near, hit)
+    fn slab4(&self, n: &Node4, t_min: f32x4, t_max: f32x4) -> (f32x4, u32) {
+        let [ox, oy, oz] = self.o4;
+        let [ix, iy, iz] = self.inv4;
+        let tx0 = (n.min_x - ox) * ix;
+        let tx1 = (n.max_x - ox) * ix;
+        let ty0 = (n.min_y - oy) * iy;
+        let ty1 = (n.max_y - oy) * iy;
+        let tz0 = (n.min_z - oz) * iz;
+        let tz1 = (n.max_z - oz) * iz;
+        let tn = (tx0.fast_min(tx1).fast_max(ty0.fast_min(ty1)))
+            .fast_max(tz0.fast_min(tz1).fast_max(t_min));
+        let tf = tx0
+            .fast_max(tx1)
+            .fast_min(ty0.fast_max(ty1))
+            .fast_min(tz0.fast_max(tz1));
+        // Grown by the rounding of both ends, whatever their signs (t_min may be < 0).
+        let tf = tf + (tf.abs() + tn.abs()) * f32x4::splat(ROBUST_MARGIN);
+        let hit = tn.cmp_le(tf.fast_min(t_max)).move_mask() as u32;
+        (tn, hit & n.valid)
     }
 }
 
-/// Squared distances from `p` to the four boxes of a node (meaningless for unused lanes).
+/// Squared distances from `p` to the four boxes of a node, and the mask of the valid lanes
+/// within `bound`.
 #[inline(always)]
-fn distance4(n: &Node4, p: [f32; 3]) -> [f32; 4] {
-    let mut d2 = [0.0_f32; 4];
-    for i in 0..4 {
-        let dx = fmax(fmax(n.min_x[i] - p[0], p[0] - n.max_x[i]), 0.0);
-        let dy = fmax(fmax(n.min_y[i] - p[1], p[1] - n.max_y[i]), 0.0);
-        let dz = fmax(fmax(n.min_z[i] - p[2], p[2] - n.max_z[i]), 0.0);
-        d2[i] = dx * dx + dy * dy + dz * dz;
-    }
-    d2
+fn distance4(n: &Node4, p: &[f32x4; 3], bound: f32) -> (f32x4, u32) {
+    let zero = f32x4::splat(0.0);
+    let dx = (n.min_x - p[0]).fast_max(p[0] - n.max_x).fast_max(zero);
+    let dy = (n.min_y - p[1]).fast_max(p[1] - n.max_y).fast_max(zero);
+    let dz = (n.min_z - p[2]).fast_max(p[2] - n.max_z).fast_max(zero);
+    let d2 = dx * dx + dy * dy + dz * dz;
+    let take = d2.cmp_le(f32x4::splat(bound)).move_mask() as u32;
+    (d2, take & n.valid)
 }
 
-/// The selected lanes as bits 0..4 (one branch per selected lane, not one per lane).
+/// The lanes of `mask` ordered for an ordered traversal: `out[..k]` in the order they are
+/// pushed, so that the last (popped first) has the least key and equal keys pop the
+/// higher lane first (the order of a stable insertion by decreasing key). Returns k.
 #[inline(always)]
-fn lane_mask(lanes: &[bool; 4]) -> u32 {
-    u32::from(lanes[0])
-        | u32::from(lanes[1]) << 1
-        | u32::from(lanes[2]) << 2
-        | u32::from(lanes[3]) << 3
-}
-
-/// The lanes whose squared distance is at most `bound` (finite, so never an unused lane).
-#[inline(always)]
-fn valid_within(d2: &[f32; 4], bound: f32) -> [bool; 4] {
-    let mut take = [false; 4];
-    for i in 0..4 {
-        take[i] = d2[i] <= bound;
-    }
-    take
-}
-
-/// Pushes the selected lanes of a node in order of decreasing key, so that the nearest is
-/// popped first.
-#[inline(always)]
-fn push_sorted(
-    stack: &mut [Entry; STACK],
-    sp: &mut usize,
-    n: &Node4,
-    key: &[f32; 4],
-    take: &[bool; 4],
-) {
-    let mut lanes = [(0.0_f32, 0_usize); 4];
+fn order_lanes(key: &[f32; 4], mut mask: u32, out: &mut [usize; 4]) -> usize {
     let mut k = 0;
-    let mut mask = lane_mask(take);
     while mask != 0 {
         let i = mask.trailing_zeros() as usize & 3;
         mask &= mask - 1;
         // Insertion by decreasing key.
         let mut j = k;
-        while j > 0 && lanes[j - 1].0 < key[i] {
-            lanes[j] = lanes[j - 1];
+        while j > 0 && key[out[j - 1]] < key[i] {
+            out[j] = out[j - 1];
             j -= 1;
         }
-        lanes[j] = (key[i], i);
+        out[j] = i;
         k += 1;
     }
-    for &(key, i) in &lanes[..k] {
-        if *sp < STACK {
-            stack[*sp] = Entry {
-                key,
-                index: n.child[i],
-                count: n.count[i],
-            };
-            *sp += 1;
-        }
-    }
-}
-
-#[inline(always)]
-fn fmin(a: f32, b: f32) -> f32 {
-    if a < b {
-        a
-    } else {
-        b
-    }
-}
-
-#[inline(always)]
-fn fmax(a: f32, b: f32) -> f32 {
-    if a > b {
-        a
-    } else {
-        b
-    }
+    k
 }
 
 /// The axis of the largest |component| (the watertight test's `kz`).
@@ -720,24 +664,25 @@ fn collapse(pairs: &[Pair]) -> Vec<Node4> {
             let [a, b] = children(&lanes[i]);
             lanes.splice(i..=i, [a, b]);
         }
+        let mut bx = [[f32::INFINITY; 4]; 6];
         let mut node = EMPTY_NODE4;
         for (i, l) in lanes.iter().enumerate() {
-            node.min_x[i] = l.min[0];
-            node.min_y[i] = l.min[1];
-            node.min_z[i] = l.min[2];
-            node.max_x[i] = l.max[0];
-            node.max_y[i] = l.max[1];
-            node.max_z[i] = l.max[2];
+            for a in 0..3 {
+                bx[a][i] = l.min[a];
+                bx[3 + a][i] = l.max[a];
+            }
+            node.valid |= 1 << i;
             if l.count > 0 {
-                node.child[i] = l.first;
-                node.count[i] = l.count;
+                node.link[i] = l.first << LINK_BITS | l.count;
             } else {
-                node.child[i] = nodes.len() as u32;
-                node.count[i] = 0;
+                node.link[i] = (nodes.len() as u32) << LINK_BITS;
                 todo.push((*l, nodes.len()));
                 nodes.push(EMPTY_NODE4);
             }
         }
+        [
+            node.min_x, node.min_y, node.min_z, node.max_x, node.max_y, node.max_z,
+        ] = bx.map(f32x4::new);
         nodes[at] = node;
     }
     nodes
@@ -781,10 +726,12 @@ fn partition<T>(slice: &mut [T], pred: impl Fn(&T) -> bool) -> usize {
 
 impl Bvh {
     /// Builds the BVH over the mesh's triangles (any mesh: validation is the caller's
-    /// business, but indices must be in range or this panics).
+    /// business, but indices must be in range, and there must be fewer than 2^29
+    /// triangles, or this panics).
     #[must_use]
     pub fn new(mesh: &Mesh) -> Self {
         let n = mesh.triangles.len();
+        assert!(n <= MAX_LINK_INDEX, "too many triangles for a BVH: {n}");
         let mut tri_bounds = Vec::with_capacity(n);
         let mut centroids = Vec::with_capacity(n);
         for i in 0..n {
@@ -892,6 +839,15 @@ impl Bvh {
         }
     }
 
+    /// The triangles of the leaf `link`, or none if the run is out of range (impossible by
+    /// construction: skipped, never a panic).
+    #[inline(always)]
+    fn leaf(&self, link: u32) -> (usize, &[[f32; 9]]) {
+        let first = (link >> LINK_BITS) as usize;
+        let end = first + (link & LINK_COUNT) as usize;
+        (first, self.tris.get(first..end).unwrap_or_default())
+    }
+
     fn closest_impl<const KZ: usize>(
         &self,
         origin: Vec3,
@@ -904,52 +860,71 @@ impl Bvh {
             return None;
         }
         let r = RayData::new(origin, direction, KZ);
-        // Finite, so that unused lanes stay unhittable (see `EMPTY_NODE4`).
         let t_min = t_min.max(-f32::MAX);
+        let t_min4 = f32x4::splat(t_min);
         let flip = direction[KZ] < 0.0;
         // Finite, so that a missed box (entry +∞) never passes `t <= best_t`.
         let mut best_t = t_max.min(f32::MAX);
         let mut best: Option<Candidate> = None;
-        let mut stack = [NO_ENTRY; STACK];
-        stack[0] = Entry {
-            key: t_min,
-            index: 0,
-            count: 0,
-        };
-        let mut sp = 1;
-        while sp > 0 {
-            sp -= 1;
-            let e = stack[sp];
-            if e.key > best_t {
-                continue;
-            }
-            if e.count > 0 {
-                let first = e.index as usize;
-                let end = first + e.count as usize;
-                // `get`: an out-of-range run (impossible by construction) is skipped, never a panic.
-                let tris = self.tris.get(first..end).unwrap_or_default();
-                for (k, tri) in tris.iter().enumerate() {
-                    if let Some((u, v, w, det, t)) =
-                        watertight::<KZ>(tri, &r, t_min, best_t, facing, flip)
-                    {
-                        best_t = t / det;
-                        best = Some(Candidate {
-                            tri: (first + k) as u32,
-                            u,
-                            v,
-                            w,
-                            det,
-                        });
-                    }
+        let mut leaf = |link: u32, best_t: &mut f32| {
+            let (first, tris) = self.leaf(link);
+            for (k, tri) in tris.iter().enumerate() {
+                if let Some((u, v, w, det, t)) =
+                    watertight::<KZ>(tri, &r, t_min, *best_t, facing, flip)
+                {
+                    *best_t = t / det;
+                    best = Some(Candidate {
+                        tri: (first + k) as u32,
+                        u,
+                        v,
+                        w,
+                        det,
+                    });
                 }
-                continue;
             }
-            let n = &self.nodes[e.index as usize];
-            let (near, hit) = r.slab4(n, t_min, best_t);
-            if sp + 4 > STACK {
-                return self.closest_hit_brute_force(origin, direction, t_min, t_max, facing);
+        };
+        // Ordered traversal: the nearest child is visited next, the others pushed by
+        // decreasing entry distance, and popped entries beyond the current best skipped.
+        // (The order, ties included, is that of pushing all hit children sorted and
+        // popping the nearest: the same triangles are tested in the same order.)
+        let mut stack: [Entry; STACK] = [(0.0, 0); STACK];
+        let mut sp = 0;
+        let mut node = 0_usize;
+        'nodes: loop {
+            let n = &self.nodes[node];
+            let (near, mask) = r.slab4(n, t_min4, f32x4::splat(best_t));
+            let next = if mask & mask.wrapping_sub(1) == 0 {
+                // One child (or none).
+                (mask != 0).then(|| n.link[mask.trailing_zeros() as usize & 3])
+            } else {
+                if sp + 3 > STACK {
+                    return self.closest_hit_brute_force(origin, direction, t_min, t_max, facing);
+                }
+                let near = near.to_array();
+                let mut order = [0; 4];
+                let k = order_lanes(&near, mask, &mut order);
+                for &i in &order[..k - 1] {
+                    stack[sp] = (near[i], n.link[i]);
+                    sp += 1;
+                }
+                Some(n.link[order[k - 1]])
+            };
+            let mut next = next;
+            loop {
+                if let Some(link) = next {
+                    if link & LINK_COUNT == 0 {
+                        node = (link >> LINK_BITS) as usize;
+                        continue 'nodes;
+                    }
+                    leaf(link, &mut best_t);
+                }
+                if sp == 0 {
+                    break 'nodes;
+                }
+                sp -= 1;
+                let (key, link) = stack[sp];
+                next = (key <= best_t).then_some(link);
             }
-            push_sorted(&mut stack, &mut sp, n, &near, &hit);
         }
         let c = best?;
         let inv = 1.0 / c.det;
@@ -976,15 +951,13 @@ impl Bvh {
             return false;
         }
         let r = RayData::new(origin, direction, KZ);
-        // Finite, so that unused lanes stay unhittable (see `EMPTY_NODE4`).
         let t_min = t_min.max(-f32::MAX);
         let flip = direction[KZ] < 0.0;
         let t_max = t_max.min(f32::MAX);
-        let hits = |first: u32, count: u32| {
-            let first = first as usize;
-            self.tris
-                .get(first..first + count as usize)
-                .unwrap_or_default()
+        let (t_min4, t_max4) = (f32x4::splat(t_min), f32x4::splat(t_max));
+        let hits = |link: u32| {
+            self.leaf(link)
+                .1
                 .iter()
                 .any(|tri| watertight::<KZ>(tri, &r, t_min, t_max, facing, flip).is_some())
         };
@@ -994,22 +967,22 @@ impl Bvh {
         while sp > 0 {
             sp -= 1;
             let n = &self.nodes[stack[sp] as usize];
-            let (_, hit) = r.slab4(n, t_min, t_max);
+            let (_, mut mask) = r.slab4(n, t_min4, t_max4);
             if sp + 4 > STACK {
                 return self
                     .closest_hit_brute_force(origin, direction, t_min, t_max, facing)
                     .is_some();
             }
-            let mut mask = lane_mask(&hit);
             while mask != 0 {
                 let i = mask.trailing_zeros() as usize & 3;
                 mask &= mask - 1;
-                if n.count[i] > 0 {
-                    if hits(n.child[i], n.count[i]) {
+                let link = n.link[i];
+                if link & LINK_COUNT != 0 {
+                    if hits(link) {
                         return true;
                     }
                 } else {
-                    stack[sp] = n.child[i];
+                    stack[sp] = link >> LINK_BITS;
                     sp += 1;
                 }
             }
@@ -1028,11 +1001,11 @@ impl Bvh {
         }
         let r2 = (radius * radius).min(f32::MAX);
         let p = point.to_array();
-        let touches = |first: u32, count: u32| {
-            let first = first as usize;
-            (first..(first + count as usize).min(self.tris.len())).any(|k| {
-                let tri = &self.tris[k];
-                let n = self.normals[k];
+        let p4 = p.map(f32x4::splat);
+        let touches = |link: u32| {
+            let (first, tris) = self.leaf(link);
+            tris.iter().enumerate().any(|(k, tri)| {
+                let n = self.normals[first + k];
                 // The distance to the plane bounds the distance to the triangle below.
                 let h = n.x * (p[0] - tri[0]) + n.y * (p[1] - tri[1]) + n.z * (p[2] - tri[2]);
                 if h * h > r2 {
@@ -1050,21 +1023,20 @@ impl Bvh {
         while sp > 0 {
             sp -= 1;
             let n = &self.nodes[stack[sp] as usize];
-            let d2 = distance4(n, p);
-            let take = valid_within(&d2, r2);
+            let (_, mut mask) = distance4(n, &p4, r2);
             if sp + 4 > STACK {
                 return f64::from(self.distance_brute_force(point)) <= f64::from(radius);
             }
-            let mut mask = lane_mask(&take);
             while mask != 0 {
                 let i = mask.trailing_zeros() as usize & 3;
                 mask &= mask - 1;
-                if n.count[i] > 0 {
-                    if touches(n.child[i], n.count[i]) {
+                let link = n.link[i];
+                if link & LINK_COUNT != 0 {
+                    if touches(link) {
                         return true;
                     }
                 } else {
-                    stack[sp] = n.child[i];
+                    stack[sp] = link >> LINK_BITS;
                     sp += 1;
                 }
             }
@@ -1080,25 +1052,25 @@ impl Bvh {
             return None;
         }
         let p = point.to_array();
+        let p4 = p.map(f32x4::splat);
         // The best squared distance in f64 (f32 cannot tell a face point at depth 1 from an
         // edge point 3e-4 beside it), and an f32 bound for pruning, loosened by the
         // rounding of the f32 box and plane distances.
         let mut best64 = f64::INFINITY;
         let mut bound = f32::MAX;
         let mut best: Option<(u32, Vec3)> = None;
-        let mut stack = [NO_ENTRY; STACK];
+        let mut stack: [Entry; STACK] = [(0.0, 0); STACK];
         let mut sp = 1;
         while sp > 0 {
             sp -= 1;
-            let e = stack[sp];
-            if e.key > bound {
+            let (key, link) = stack[sp];
+            if key > bound {
                 continue;
             }
-            if e.count > 0 {
-                let first = e.index as usize;
-                let end = first + e.count as usize;
-                for k in first..end.min(self.tris.len()) {
-                    let tri = &self.tris[k];
+            if link & LINK_COUNT != 0 {
+                let (first, tris) = self.leaf(link);
+                for (k, tri) in tris.iter().enumerate() {
+                    let k = first + k;
                     let n = self.normals[k];
                     let h = n.x * (p[0] - tri[0]) + n.y * (p[1] - tri[1]) + n.z * (p[2] - tri[2]);
                     if h * h > bound {
@@ -1115,13 +1087,18 @@ impl Bvh {
                 }
                 continue;
             }
-            let n = &self.nodes[e.index as usize];
-            let d2 = distance4(n, p);
-            let take = valid_within(&d2, bound);
+            let n = &self.nodes[(link >> LINK_BITS) as usize];
+            let (d2, mask) = distance4(n, &p4, bound);
             if sp + 4 > STACK {
                 return self.closest_point_brute_force(point);
             }
-            push_sorted(&mut stack, &mut sp, n, &d2, &take);
+            let d2 = d2.to_array();
+            let mut order = [0; 4];
+            let k = order_lanes(&d2, mask, &mut order);
+            for &i in &order[..k] {
+                stack[sp] = (d2[i], n.link[i]);
+                sp += 1;
+            }
         }
         let (k, q) = best?;
         Some(ClosestPoint {
