@@ -9,7 +9,7 @@
 //! Kinds: `closest`, `any`, `camera`, `short`, `ball`, `point`, `build`, `all` (the
 //! default; prints a checksum per kind). The ray sets are drawn as in `benches/bvh.rs`.
 
-use std::hash::{DefaultHasher, Hash, Hasher};
+use std::hash::{Hash, Hasher};
 use std::time::Instant;
 
 use sss_harness::mesh::{builtin, Bvh, Facing, Mesh, MeshSurface};
@@ -86,7 +86,42 @@ fn sets(bvh: &Bvh, n: usize) -> Sets {
     }
 }
 
-fn hash_hit(h: &mut DefaultHasher, hit: Option<sss_harness::mesh::Hit>) {
+/// A cheap FNV-style fold (SipHash would cost as much as a short ray).
+struct Fold(u64);
+
+impl Fold {
+    fn new() -> Self {
+        Self(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Hasher for Fold {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+    fn write_u8(&mut self, x: u8) {
+        self.write_u64(u64::from(x));
+    }
+    fn write_u32(&mut self, x: u32) {
+        self.write_u64(u64::from(x));
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0 ^ x).wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    fn write_usize(&mut self, x: usize) {
+        self.write_u64(x as u64);
+    }
+    fn write_isize(&mut self, x: isize) {
+        self.write_u64(x as u64);
+    }
+}
+
+fn hash_hit(h: &mut Fold, hit: Option<sss_harness::mesh::Hit>) {
     if let Some(hit) = hit {
         hit.t.to_bits().hash(h);
         hit.triangle.hash(h);
@@ -100,7 +135,7 @@ fn hash_hit(h: &mut DefaultHasher, hit: Option<sss_harness::mesh::Hit>) {
 
 #[inline(never)]
 fn run_closest(bvh: &Bvh, rays: &[(Vec3, Vec3)]) -> u64 {
-    let mut h = DefaultHasher::new();
+    let mut h = Fold::new();
     for (o, d) in rays {
         hash_hit(
             &mut h,
@@ -112,7 +147,7 @@ fn run_closest(bvh: &Bvh, rays: &[(Vec3, Vec3)]) -> u64 {
 
 #[inline(never)]
 fn run_any(bvh: &Bvh, rays: &[(Vec3, Vec3)]) -> u64 {
-    let mut h = DefaultHasher::new();
+    let mut h = Fold::new();
     for (o, d) in rays {
         bvh.any_hit(*o, *d, 0.0, f32::INFINITY, Facing::Both)
             .hash(&mut h);
@@ -122,7 +157,7 @@ fn run_any(bvh: &Bvh, rays: &[(Vec3, Vec3)]) -> u64 {
 
 #[inline(never)]
 fn run_short(surface: &MeshSurface, rays: &[(Vec3, Vec3, f32)]) -> u64 {
-    let mut h = DefaultHasher::new();
+    let mut h = Fold::new();
     for (o, d, t) in rays {
         let hit = surface.intersect(*o, *d, *t);
         hit.map(|s| {
@@ -139,7 +174,7 @@ fn run_short(surface: &MeshSurface, rays: &[(Vec3, Vec3, f32)]) -> u64 {
 
 #[inline(never)]
 fn run_ball(surface: &MeshSurface, points: &[Vec3], r: f32) -> u64 {
-    let mut h = DefaultHasher::new();
+    let mut h = Fold::new();
     for p in points {
         surface.ball_is_free(*p, r).hash(&mut h);
     }
@@ -148,7 +183,7 @@ fn run_ball(surface: &MeshSurface, points: &[Vec3], r: f32) -> u64 {
 
 #[inline(never)]
 fn run_point(surface: &MeshSurface, points: &[Vec3]) -> u64 {
-    let mut h = DefaultHasher::new();
+    let mut h = Fold::new();
     for p in points {
         let c = surface.bvh().closest_point(*p);
         c.map(|c| (c.distance.to_bits(), c.triangle, c.point.x.to_bits()))

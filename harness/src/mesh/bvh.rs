@@ -57,7 +57,7 @@
 
 use sss_kernel::geometry::{Surface, SurfacePoint};
 use sss_kernel::Vec3;
-use wide::{f32x4, CmpLe};
+use wide::{f32x4, CmpEq, CmpGt, CmpLe, CmpLt};
 
 use super::{Aabb, Mesh};
 
@@ -67,9 +67,13 @@ pub const MAX_LEAF: usize = 4;
 const BINS: usize = 32;
 /// Depth beyond which the build splits at the object median (so depth ≤ 48 + 32).
 const SAH_MAX_DEPTH: usize = 48;
-/// Traversal stack entries. A query whose stack would overflow (a pathologically deep tree:
-/// never seen on real meshes) falls back to the linear scan, so answers stay exact.
+/// Traversal stack entries. A ray query starts with [`SHORT_STACK`] entries (zeroing a
+/// bigger stack is a measurable part of a short ray's cost); one that would overflow it
+/// starts again with `STACK` (the same traversal, so the same answer), and one that would
+/// overflow that (a pathologically deep tree: never seen on real meshes) falls back to
+/// the linear scan, so answers stay exact.
 const STACK: usize = 64;
+const SHORT_STACK: usize = 24;
 /// Exits are accepted down to t = −`EXIT_TOLERANCE` × diagonal (see the module docs).
 pub const EXIT_TOLERANCE: f32 = 1e-6;
 /// Ize's robust slab test ("Robust BVH Ray Traversal", JCGT 2013): the far distance grown
@@ -155,15 +159,27 @@ struct Node4 {
     max_z: f32x4,
     link: [u32; 4],
     valid: u32,
+    /// The lanes that are leaves.
+    leaves: u32,
 }
 
 /// A child link: `index << LINK_BITS | count`, where `count == 0` names the node `index`
-/// and `count > 0` the `count` triangles from `index` in leaf order (at most
-/// [`MAX_LEAF`] < 2^`LINK_BITS`).
+/// and `count > 0` the leaf `index`, of `count` triangles (at most [`MAX_LEAF`] <
+/// 2^`LINK_BITS`).
 const LINK_BITS: u32 = 3;
 const LINK_COUNT: u32 = (1 << LINK_BITS) - 1;
 /// Largest node or triangle index a link can hold.
 const MAX_LINK_INDEX: usize = (u32::MAX >> LINK_BITS) as usize;
+
+/// A leaf: its triangles `first..first + count` (leaf order), their corners also in SoA
+/// order (a.x, a.y, a.z, b.x, …, c.z; lane k is triangle `first + k`, unused lanes
+/// repeat the last one and are masked out), so that one pass of four-lane arithmetic runs the edge
+/// tests of the watertight test on all of them.
+#[derive(Clone, Copy, Debug)]
+struct Leaf {
+    v: [f32x4; 9],
+    first: u32,
+}
 
 /// Unused lanes have the box {(+∞, +∞, +∞)} (squared distance +∞) and are masked out by
 /// `valid`.
@@ -176,6 +192,7 @@ const EMPTY_NODE4: Node4 = Node4 {
     max_z: f32x4::new([f32::INFINITY; 4]),
     link: [0; 4],
     valid: 0,
+    leaves: 0,
 };
 
 /// The BVH. Built once from a mesh; queries take `&self` and are thread-safe.
@@ -183,6 +200,8 @@ const EMPTY_NODE4: Node4 = Node4 {
 pub struct Bvh {
     /// 4-wide nodes; the root is node 0.
     nodes: Vec<Node4>,
+    /// The leaves, with their triangles in SoA order.
+    leaves: Vec<Leaf>,
     /// Triangle corners in leaf order: a.xyz, b.xyz, c.xyz.
     tris: Vec<[f32; 9]>,
     /// Unit outward normals in leaf order.
@@ -673,6 +692,7 @@ fn collapse(pairs: &[Pair]) -> Vec<Node4> {
             }
             node.valid |= 1 << i;
             if l.count > 0 {
+                node.leaves |= 1 << i;
                 node.link[i] = l.first << LINK_BITS | l.count;
             } else {
                 node.link[i] = (nodes.len() as u32) << LINK_BITS;
@@ -686,6 +706,35 @@ fn collapse(pairs: &[Pair]) -> Vec<Node4> {
         nodes[at] = node;
     }
     nodes
+}
+
+/// Gives each leaf lane of the nodes its [`Leaf`] (in node and lane order) and relinks it
+/// by leaf index.
+fn leaves(nodes: &mut [Node4], tris: &[[f32; 9]]) -> Vec<Leaf> {
+    let mut leaves = Vec::new();
+    for node in nodes {
+        for i in 0..4 {
+            let link = node.link[i];
+            let count = link & LINK_COUNT;
+            if node.valid & (1 << i) == 0 || count == 0 {
+                continue;
+            }
+            let first = link >> LINK_BITS;
+            let mut v = [[0.0_f32; 4]; 9];
+            for k in 0..4 {
+                let tri = &tris[(first + k.min(count - 1)) as usize];
+                for c in 0..9 {
+                    v[c][k as usize] = tri[c];
+                }
+            }
+            node.link[i] = (leaves.len() as u32) << LINK_BITS | count;
+            leaves.push(Leaf {
+                v: v.map(f32x4::new),
+                first,
+            });
+        }
+    }
+    leaves
 }
 
 fn bin_of(x: f32, lo: f32, scale: f32, bins: usize) -> usize {
@@ -763,8 +812,11 @@ impl Bvh {
         } else {
             Aabb::EMPTY
         };
+        let mut nodes = collapse(&builder.pairs);
+        let leaves = leaves(&mut nodes, &tris);
         Self {
-            nodes: collapse(&builder.pairs),
+            nodes,
+            leaves,
             tris,
             normals,
             ids: builder.indices,
@@ -816,9 +868,9 @@ impl Bvh {
         facing: Facing,
     ) -> Option<Hit> {
         match major_axis(direction) {
-            0 => self.closest_impl::<0>(origin, direction, t_min, t_max, facing),
-            1 => self.closest_impl::<1>(origin, direction, t_min, t_max, facing),
-            _ => self.closest_impl::<2>(origin, direction, t_min, t_max, facing),
+            0 => self.closest_impl::<0, SHORT_STACK>(origin, direction, t_min, t_max, facing),
+            1 => self.closest_impl::<1, SHORT_STACK>(origin, direction, t_min, t_max, facing),
+            _ => self.closest_impl::<2, SHORT_STACK>(origin, direction, t_min, t_max, facing),
         }
     }
 
@@ -833,9 +885,9 @@ impl Bvh {
         facing: Facing,
     ) -> bool {
         match major_axis(direction) {
-            0 => self.any_impl::<0>(origin, direction, t_min, t_max, facing),
-            1 => self.any_impl::<1>(origin, direction, t_min, t_max, facing),
-            _ => self.any_impl::<2>(origin, direction, t_min, t_max, facing),
+            0 => self.any_impl::<0, SHORT_STACK>(origin, direction, t_min, t_max, facing),
+            1 => self.any_impl::<1, SHORT_STACK>(origin, direction, t_min, t_max, facing),
+            _ => self.any_impl::<2, SHORT_STACK>(origin, direction, t_min, t_max, facing),
         }
     }
 
@@ -843,12 +895,49 @@ impl Bvh {
     /// construction: skipped, never a panic).
     #[inline(always)]
     fn leaf(&self, link: u32) -> (usize, &[[f32; 9]]) {
-        let first = (link >> LINK_BITS) as usize;
+        let first = self
+            .leaves
+            .get((link >> LINK_BITS) as usize)
+            .map_or(0, |l| l.first as usize);
         let end = first + (link & LINK_COUNT) as usize;
         (first, self.tris.get(first..end).unwrap_or_default())
     }
 
-    fn closest_impl<const KZ: usize>(
+    /// The triangles of the leaf `link` that can pass the watertight test's edge tests,
+    /// as a lane mask (lane k: triangle `first + k`), and `first`. Four lanes at once, the
+    /// same f32 operations as [`watertight`]: a lane is dropped only if its U, V, W are
+    /// all non-zero and of mixed signs, where the scalar test gives `None` too; the lanes
+    /// kept go through the scalar test, so the answers are the same bit for bit.
+    #[inline(always)]
+    fn leaf_candidates<const KZ: usize>(&self, link: u32, r: &RayData) -> (usize, u32) {
+        let Some(leaf) = self.leaves.get((link >> LINK_BITS) as usize) else {
+            return (0, 0);
+        };
+        let kx = (KZ + 1) % 3;
+        let ky = (KZ + 2) % 3;
+        let v = &leaf.v;
+        let o = &r.o4;
+        let (sx, sy) = (f32x4::splat(r.sx), f32x4::splat(r.sy));
+        let (az, bz, cz) = (v[KZ] - o[KZ], v[3 + KZ] - o[KZ], v[6 + KZ] - o[KZ]);
+        let ax = (v[kx] - o[kx]) - sx * az;
+        let ay = (v[ky] - o[ky]) - sy * az;
+        let bx = (v[3 + kx] - o[kx]) - sx * bz;
+        let by = (v[3 + ky] - o[ky]) - sy * bz;
+        let cx = (v[6 + kx] - o[kx]) - sx * cz;
+        let cy = (v[6 + ky] - o[ky]) - sy * cz;
+        let u = cx * by - cy * bx;
+        let vv = ax * cy - ay * cx;
+        let w = bx * ay - by * ax;
+        let zero = f32x4::splat(0.0);
+        let any_zero = u.cmp_eq(zero) | vv.cmp_eq(zero) | w.cmp_eq(zero);
+        let neg = u.cmp_lt(zero) | vv.cmp_lt(zero) | w.cmp_lt(zero);
+        let pos = u.cmp_gt(zero) | vv.cmp_gt(zero) | w.cmp_gt(zero);
+        let rejected = (neg & pos).move_mask() as u32 & !(any_zero.move_mask() as u32);
+        let lanes = (1_u32 << (link & LINK_COUNT)) - 1;
+        (leaf.first as usize, lanes & !rejected)
+    }
+
+    fn closest_impl<const KZ: usize, const N: usize>(
         &self,
         origin: Vec3,
         direction: Vec3,
@@ -867,14 +956,17 @@ impl Bvh {
         let mut best_t = t_max.min(f32::MAX);
         let mut best: Option<Candidate> = None;
         let mut leaf = |link: u32, best_t: &mut f32| {
-            let (first, tris) = self.leaf(link);
-            for (k, tri) in tris.iter().enumerate() {
+            let (first, mut lanes) = self.leaf_candidates::<KZ>(link, &r);
+            while lanes != 0 {
+                let k = first + lanes.trailing_zeros() as usize;
+                lanes &= lanes - 1;
+                let Some(tri) = self.tris.get(k) else { break };
                 if let Some((u, v, w, det, t)) =
                     watertight::<KZ>(tri, &r, t_min, *best_t, facing, flip)
                 {
                     *best_t = t / det;
                     best = Some(Candidate {
-                        tri: (first + k) as u32,
+                        tri: k as u32,
                         u,
                         v,
                         w,
@@ -887,27 +979,42 @@ impl Bvh {
         // decreasing entry distance, and popped entries beyond the current best skipped.
         // (The order, ties included, is that of pushing all hit children sorted and
         // popping the nearest: the same triangles are tested in the same order.)
-        let mut stack: [Entry; STACK] = [(0.0, 0); STACK];
+        let mut stack: [Entry; N] = [(0.0, 0); N];
         let mut sp = 0;
         let mut node = 0_usize;
         'nodes: loop {
             let n = &self.nodes[node];
             let (near, mask) = r.slab4(n, t_min4, f32x4::splat(best_t));
-            let next = if mask & mask.wrapping_sub(1) == 0 {
+            let rest = mask & mask.wrapping_sub(1);
+            let next = if rest == 0 {
                 // One child (or none).
                 (mask != 0).then(|| n.link[mask.trailing_zeros() as usize & 3])
             } else {
-                if sp + 3 > STACK {
-                    return self.closest_hit_brute_force(origin, direction, t_min, t_max, facing);
+                if sp + 3 > N {
+                    return if N < STACK {
+                        self.closest_impl::<KZ, STACK>(origin, direction, t_min, t_max, facing)
+                    } else {
+                        self.closest_hit_brute_force(origin, direction, t_min, t_max, facing)
+                    };
                 }
                 let near = near.to_array();
-                let mut order = [0; 4];
-                let k = order_lanes(&near, mask, &mut order);
-                for &i in &order[..k - 1] {
-                    stack[sp] = (near[i], n.link[i]);
+                if rest & rest.wrapping_sub(1) == 0 {
+                    // Two children, lanes i < j: the nearer is visited, j on a tie.
+                    let i = mask.trailing_zeros() as usize & 3;
+                    let j = rest.trailing_zeros() as usize & 3;
+                    let (far, nearer) = if near[i] < near[j] { (j, i) } else { (i, j) };
+                    stack[sp] = (near[far], n.link[far]);
                     sp += 1;
+                    Some(n.link[nearer])
+                } else {
+                    let mut order = [0; 4];
+                    let k = order_lanes(&near, mask, &mut order);
+                    for &i in &order[..k - 1] {
+                        stack[sp] = (near[i], n.link[i]);
+                        sp += 1;
+                    }
+                    Some(n.link[order[k - 1]])
                 }
-                Some(n.link[order[k - 1]])
             };
             let mut next = next;
             loop {
@@ -939,7 +1046,7 @@ impl Bvh {
         })
     }
 
-    fn any_impl<const KZ: usize>(
+    fn any_impl<const KZ: usize, const N: usize>(
         &self,
         origin: Vec3,
         direction: Vec3,
@@ -956,38 +1063,62 @@ impl Bvh {
         let t_max = t_max.min(f32::MAX);
         let (t_min4, t_max4) = (f32x4::splat(t_min), f32x4::splat(t_max));
         let hits = |link: u32| {
-            self.leaf(link)
-                .1
-                .iter()
-                .any(|tri| watertight::<KZ>(tri, &r, t_min, t_max, facing, flip).is_some())
-        };
-        // Node indices only; leaves are tested as soon as their box is hit.
-        let mut stack = [0_u32; STACK];
-        let mut sp = 1;
-        while sp > 0 {
-            sp -= 1;
-            let n = &self.nodes[stack[sp] as usize];
-            let (_, mut mask) = r.slab4(n, t_min4, t_max4);
-            if sp + 4 > STACK {
-                return self
-                    .closest_hit_brute_force(origin, direction, t_min, t_max, facing)
-                    .is_some();
-            }
-            while mask != 0 {
-                let i = mask.trailing_zeros() as usize & 3;
-                mask &= mask - 1;
-                let link = n.link[i];
-                if link & LINK_COUNT != 0 {
-                    if hits(link) {
-                        return true;
-                    }
-                } else {
-                    stack[sp] = link >> LINK_BITS;
-                    sp += 1;
+            let (first, mut lanes) = self.leaf_candidates::<KZ>(link, &r);
+            while lanes != 0 {
+                let k = first + lanes.trailing_zeros() as usize;
+                lanes &= lanes - 1;
+                let hit = self
+                    .tris
+                    .get(k)
+                    .and_then(|tri| watertight::<KZ>(tri, &r, t_min, t_max, facing, flip));
+                if hit.is_some() {
+                    return true;
                 }
             }
+            false
+        };
+        // Node indices only; leaves are tested as soon as their box is hit, then the
+        // traversal goes on into the first inner child hit, the others pushed.
+        let mut stack = [0_u32; N];
+        let mut sp = 0;
+        let mut node = 0_usize;
+        loop {
+            let n = &self.nodes[node];
+            let (_, mask) = r.slab4(n, t_min4, t_max4);
+            let mut leaves = mask & n.leaves;
+            while leaves != 0 {
+                let i = leaves.trailing_zeros() as usize & 3;
+                leaves &= leaves - 1;
+                if hits(n.link[i]) {
+                    return true;
+                }
+            }
+            let mut inner = mask & !n.leaves;
+            if inner == 0 {
+                if sp == 0 {
+                    return false;
+                }
+                sp -= 1;
+                node = stack[sp] as usize;
+                continue;
+            }
+            if sp + 3 > N {
+                return if N < STACK {
+                    self.any_impl::<KZ, STACK>(origin, direction, t_min, t_max, facing)
+                } else {
+                    self.closest_hit_brute_force(origin, direction, t_min, t_max, facing)
+                        .is_some()
+                };
+            }
+            node = (n.link[inner.trailing_zeros() as usize & 3] >> LINK_BITS) as usize;
+            inner &= inner - 1;
+            while inner != 0 {
+                let i = inner.trailing_zeros() as usize & 3;
+                inner &= inner - 1;
+                stack[sp] = n.link[i] >> LINK_BITS;
+                sp += 1;
+            }
         }
-        false
     }
 
     /// Whether some triangle comes within distance `radius` of `point` (the closed ball
@@ -1019,29 +1150,40 @@ impl Bvh {
         // the order of the nodes does not matter for a free ball (the common answer), which
         // must visit every node within reach anyway.
         let mut stack = [0_u32; STACK];
-        let mut sp = 1;
-        while sp > 0 {
-            sp -= 1;
-            let n = &self.nodes[stack[sp] as usize];
-            let (_, mut mask) = distance4(n, &p4, r2);
-            if sp + 4 > STACK {
-                return f64::from(self.distance_brute_force(point)) <= f64::from(radius);
-            }
-            while mask != 0 {
-                let i = mask.trailing_zeros() as usize & 3;
-                mask &= mask - 1;
-                let link = n.link[i];
-                if link & LINK_COUNT != 0 {
-                    if touches(link) {
-                        return true;
-                    }
-                } else {
-                    stack[sp] = link >> LINK_BITS;
-                    sp += 1;
+        let mut sp = 0;
+        let mut node = 0_usize;
+        loop {
+            let n = &self.nodes[node];
+            let (_, mask) = distance4(n, &p4, r2);
+            let mut leaves = mask & n.leaves;
+            while leaves != 0 {
+                let i = leaves.trailing_zeros() as usize & 3;
+                leaves &= leaves - 1;
+                if touches(n.link[i]) {
+                    return true;
                 }
             }
+            let mut inner = mask & !n.leaves;
+            if inner == 0 {
+                if sp == 0 {
+                    return false;
+                }
+                sp -= 1;
+                node = stack[sp] as usize;
+                continue;
+            }
+            if sp + 3 > STACK {
+                return f64::from(self.distance_brute_force(point)) <= f64::from(radius);
+            }
+            node = (n.link[inner.trailing_zeros() as usize & 3] >> LINK_BITS) as usize;
+            inner &= inner - 1;
+            while inner != 0 {
+                let i = inner.trailing_zeros() as usize & 3;
+                inner &= inner - 1;
+                stack[sp] = n.link[i] >> LINK_BITS;
+                sp += 1;
+            }
         }
-        false
     }
 
     /// The surface point nearest to `point` (branch and bound, nearer child first). `None`
