@@ -181,6 +181,19 @@ struct Leaf {
     first: u32,
 }
 
+const EMPTY_LEAF: Leaf = Leaf {
+    v: [f32x4::new([0.0; 4]); 9],
+    first: 0,
+};
+
+impl Leaf {
+    /// The corners of lane `k` (as in `Bvh::tris`).
+    #[inline(always)]
+    fn triangle(&self, k: usize) -> [f32; 9] {
+        self.v.map(|c| c.as_array_ref()[k & 3])
+    }
+}
+
 /// Unused lanes have the box {(+∞, +∞, +∞)} (squared distance +∞) and are masked out by
 /// `valid`.
 const EMPTY_NODE4: Node4 = Node4 {
@@ -909,9 +922,9 @@ impl Bvh {
     /// all non-zero and of mixed signs, where the scalar test gives `None` too; the lanes
     /// kept go through the scalar test, so the answers are the same bit for bit.
     #[inline(always)]
-    fn leaf_candidates<const KZ: usize>(&self, link: u32, r: &RayData) -> (usize, u32) {
+    fn leaf_candidates<const KZ: usize>(&self, link: u32, r: &RayData) -> (&Leaf, u32) {
         let Some(leaf) = self.leaves.get((link >> LINK_BITS) as usize) else {
-            return (0, 0);
+            return (&EMPTY_LEAF, 0);
         };
         let kx = (KZ + 1) % 3;
         let ky = (KZ + 2) % 3;
@@ -934,7 +947,7 @@ impl Bvh {
         let pos = u.cmp_gt(zero) | vv.cmp_gt(zero) | w.cmp_gt(zero);
         let rejected = (neg & pos).move_mask() as u32 & !(any_zero.move_mask() as u32);
         let lanes = (1_u32 << (link & LINK_COUNT)) - 1;
-        (leaf.first as usize, lanes & !rejected)
+        (leaf, lanes & !rejected)
     }
 
     fn closest_impl<const KZ: usize, const N: usize>(
@@ -956,17 +969,16 @@ impl Bvh {
         let mut best_t = t_max.min(f32::MAX);
         let mut best: Option<Candidate> = None;
         let mut leaf = |link: u32, best_t: &mut f32| {
-            let (first, mut lanes) = self.leaf_candidates::<KZ>(link, &r);
+            let (leaf, mut lanes) = self.leaf_candidates::<KZ>(link, &r);
             while lanes != 0 {
-                let k = first + lanes.trailing_zeros() as usize;
+                let k = lanes.trailing_zeros() as usize & 3;
                 lanes &= lanes - 1;
-                let Some(tri) = self.tris.get(k) else { break };
                 if let Some((u, v, w, det, t)) =
-                    watertight::<KZ>(tri, &r, t_min, *best_t, facing, flip)
+                    watertight::<KZ>(&leaf.triangle(k), &r, t_min, *best_t, facing, flip)
                 {
                     *best_t = t / det;
                     best = Some(Candidate {
-                        tri: k as u32,
+                        tri: leaf.first + k as u32,
                         u,
                         v,
                         w,
@@ -1063,15 +1075,11 @@ impl Bvh {
         let t_max = t_max.min(f32::MAX);
         let (t_min4, t_max4) = (f32x4::splat(t_min), f32x4::splat(t_max));
         let hits = |link: u32| {
-            let (first, mut lanes) = self.leaf_candidates::<KZ>(link, &r);
+            let (leaf, mut lanes) = self.leaf_candidates::<KZ>(link, &r);
             while lanes != 0 {
-                let k = first + lanes.trailing_zeros() as usize;
+                let k = lanes.trailing_zeros() as usize & 3;
                 lanes &= lanes - 1;
-                let hit = self
-                    .tris
-                    .get(k)
-                    .and_then(|tri| watertight::<KZ>(tri, &r, t_min, t_max, facing, flip));
-                if hit.is_some() {
+                if watertight::<KZ>(&leaf.triangle(k), &r, t_min, t_max, facing, flip).is_some() {
                     return true;
                 }
             }
