@@ -24,18 +24,26 @@
 //! 32-byte binary nodes held in 64-byte sibling pairs, then collapsed into 4-wide nodes
 //! (each takes its binary children and opens the largest interior one until it has four).
 //! A 4-wide node keeps its children's boxes in SoA order, so that one pass of four-lane
-//! arithmetic, which the compiler vectorises (SSE2 `minps`/`maxps` on x86_64), tests all
-//! four; 128 bytes, two cache lines. Against the binary tree this made the incoherent
+//! SIMD arithmetic (`wide::f32x4`: SSE `minps`/`maxps` on x86_64, safe code) tests all
+//! four, and a `movemask` gives the lanes hit as bits (ANDed with the node's valid lanes);
+//! 128 bytes, two cache lines. Against the binary tree this made the incoherent
 //! closest-hit rays about 1.5× and the camera and short rays about 1.6× faster on the
 //! 69,666-triangle bunny. Triangles are copied in leaf order (nine floats each), with their
-//! unit normals and original indices alongside. Traversal is ordered (children pushed by
-//! decreasing entry distance, popped entries beyond the current best skipped); a fixed
-//! 64-entry stack, and a query that would overflow it (a pathologically deep tree, never
-//! seen on real meshes) falls back to the linear scan, so answers stay exact. Any-hit and
-//! ball queries keep node indices only and test a leaf as soon as they reach it (no order:
-//! a miss or a free ball visits every node in reach anyway), which made the ball query
+//! unit normals and original indices alongside, and each leaf also keeps its (up to four)
+//! triangles' corners in SoA order: the ray queries run the watertight test's edge
+//! functions on all four at once and the full scalar test only on the lanes that survive
+//! (the same f32 operations, so the same answers). Traversal is ordered: the nearest child
+//! hit is visited next without touching the stack, the others are pushed by decreasing
+//! entry distance (8-byte entries), and popped entries beyond the current best are skipped.
+//! Stacks are fixed arrays of 24 entries; a query that would overflow one starts again with
+//! 64, and one that would overflow that (a pathologically deep tree, never seen on real
+//! meshes) falls back to the linear scan, so answers stay exact. Any-hit and ball queries
+//! keep node indices only, test the leaves a node reaches at once and descend into its
+//! first inner child (no order: a miss or a free ball visits every node in reach anyway;
+//! nearest-first made incoherent any-hit rays 14 % dearer), which made the ball query
 //! about 1.7× faster than with ordered entries. The slab test is Ize's robust one (the far
-//! distance grown by 2γ₃).
+//! distance grown by 2γ₃). Leaf and node indices share a `u32` with the leaf size, so a
+//! mesh may have at most 2^29 triangles.
 //!
 //! ## Exits, self-intersection and t = 0
 //! The kernel's [`Surface::intersect`] asks for the first point where a segment from inside
@@ -178,11 +186,14 @@ const MAX_LINK_INDEX: usize = (u32::MAX >> LINK_BITS) as usize;
 #[derive(Clone, Copy, Debug)]
 struct Leaf {
     v: [f32x4; 9],
+    /// The unit normals, in SoA order (for the ball query's plane-distance filter).
+    n: [f32x4; 3],
     first: u32,
 }
 
 const EMPTY_LEAF: Leaf = Leaf {
     v: [f32x4::new([0.0; 4]); 9],
+    n: [f32x4::new([0.0; 4]); 3],
     first: 0,
 };
 
@@ -723,7 +734,7 @@ fn collapse(pairs: &[Pair]) -> Vec<Node4> {
 
 /// Gives each leaf lane of the nodes its [`Leaf`] (in node and lane order) and relinks it
 /// by leaf index.
-fn leaves(nodes: &mut [Node4], tris: &[[f32; 9]]) -> Vec<Leaf> {
+fn leaves(nodes: &mut [Node4], tris: &[[f32; 9]], normals: &[Vec3]) -> Vec<Leaf> {
     let mut leaves = Vec::new();
     for node in nodes {
         for i in 0..4 {
@@ -734,15 +745,20 @@ fn leaves(nodes: &mut [Node4], tris: &[[f32; 9]]) -> Vec<Leaf> {
             }
             let first = link >> LINK_BITS;
             let mut v = [[0.0_f32; 4]; 9];
+            let mut n = [[0.0_f32; 4]; 3];
             for k in 0..4 {
-                let tri = &tris[(first + k.min(count - 1)) as usize];
+                let t = (first + k.min(count - 1)) as usize;
                 for c in 0..9 {
-                    v[c][k as usize] = tri[c];
+                    v[c][k as usize] = tris[t][c];
+                }
+                for c in 0..3 {
+                    n[c][k as usize] = normals[t][c];
                 }
             }
             node.link[i] = (leaves.len() as u32) << LINK_BITS | count;
             leaves.push(Leaf {
                 v: v.map(f32x4::new),
+                n: n.map(f32x4::new),
                 first,
             });
         }
@@ -826,7 +842,7 @@ impl Bvh {
             Aabb::EMPTY
         };
         let mut nodes = collapse(&builder.pairs);
-        let leaves = leaves(&mut nodes, &tris);
+        let leaves = leaves(&mut nodes, &tris, &normals);
         Self {
             nodes,
             leaves,
@@ -1141,18 +1157,26 @@ impl Bvh {
         let r2 = (radius * radius).min(f32::MAX);
         let p = point.to_array();
         let p4 = p.map(f32x4::splat);
+        let r2x4 = f32x4::splat(r2);
         let touches = |link: u32| {
-            let (first, tris) = self.leaf(link);
-            tris.iter().enumerate().any(|(k, tri)| {
-                let n = self.normals[first + k];
-                // The distance to the plane bounds the distance to the triangle below.
-                let h = n.x * (p[0] - tri[0]) + n.y * (p[1] - tri[1]) + n.z * (p[2] - tri[2]);
-                if h * h > r2 {
-                    return false;
+            let Some(leaf) = self.leaves.get((link >> LINK_BITS) as usize) else {
+                return false;
+            };
+            // The distance to the plane bounds the distance to the triangle below: four
+            // lanes at once, then the exact test on the lanes within reach.
+            let (v, n) = (&leaf.v, &leaf.n);
+            let h = n[0] * (p4[0] - v[0]) + n[1] * (p4[1] - v[1]) + n[2] * (p4[2] - v[2]);
+            let far = (h * h).cmp_gt(r2x4).move_mask() as u32;
+            let mut lanes = ((1_u32 << (link & LINK_COUNT)) - 1) & !far;
+            while lanes != 0 {
+                let k = lanes.trailing_zeros() as usize & 3;
+                lanes &= lanes - 1;
+                let [a, b, c] = corners(&leaf.triangle(k));
+                if closest_on_triangle(point, a, b, c).distance_squared(point) <= r2 {
+                    return true;
                 }
-                let [a, b, c] = corners(tri);
-                closest_on_triangle(point, a, b, c).distance_squared(point) <= r2
-            })
+            }
+            false
         };
         // Node indices only: leaves within reach are tested as soon as they are seen, and
         // the order of the nodes does not matter for a free ball (the common answer), which
