@@ -4,10 +4,14 @@
 //!
 //!     cargo build --release -p sss-harness --example bvh_profile
 //!     valgrind --tool=callgrind --toggle-collect='*bvh_profile*run_*' \
-//!         target/release/examples/bvh_profile short [out/meshes/bunny.obj] [rays]
+//!         target/release/examples/bvh_profile short [out/meshes/bunny.obj] [queries] [passes]
 //!
 //! Kinds: `closest`, `any`, `camera`, `short`, `ball`, `point`, `build`, `all` (the
 //! default; prints a checksum per kind). The ray sets are drawn as in `benches/bvh.rs`.
+//! For wall-clock rates as `harness/scripts/bvh-vs-embree.py` measures Embree (65,536
+//! queries, best of 7 passes):
+//!
+//!     target/release/examples/bvh_profile all out/meshes/bunny.obj 65536 7
 
 use std::hash::{Hash, Hasher};
 use std::time::Instant;
@@ -206,6 +210,7 @@ fn main() {
         None => Mesh::load("out/meshes/bunny.obj").expect("mesh").mesh,
     };
     let n: usize = args.get(3).map_or(1 << 14, |s| s.parse().expect("count"));
+    let reps: usize = args.get(4).map_or(1, |s| s.parse().expect("repetitions"));
     if kind == "build" {
         println!("nodes {}", run_build(&mesh));
         return;
@@ -216,9 +221,14 @@ fn main() {
     let all = kind == "all";
     let report = |name: &str, count: usize, f: &dyn Fn() -> u64| {
         if all || kind == name {
-            let t = Instant::now();
-            let sum = f();
-            let secs = t.elapsed().as_secs_f64();
+            // Best of `reps` passes, as harness/scripts/bvh-vs-embree.py times Embree.
+            let mut secs = f64::INFINITY;
+            let mut sum = 0;
+            for _ in 0..reps {
+                let t = Instant::now();
+                sum = f();
+                secs = secs.min(t.elapsed().as_secs_f64());
+            }
             println!("{name:8} {sum:016x}  {:.2} M/s", count as f64 / secs / 1e6);
         }
     };

@@ -920,18 +920,6 @@ impl Bvh {
         }
     }
 
-    /// The triangles of the leaf `link`, or none if the run is out of range (impossible by
-    /// construction: skipped, never a panic).
-    #[inline(always)]
-    fn leaf(&self, link: u32) -> (usize, &[[f32; 9]]) {
-        let first = self
-            .leaves
-            .get((link >> LINK_BITS) as usize)
-            .map_or(0, |l| l.first as usize);
-        let end = first + (link & LINK_COUNT) as usize;
-        (first, self.tris.get(first..end).unwrap_or_default())
-    }
-
     /// The triangles of the leaf `link` that can pass the watertight test's edge tests,
     /// as a lane mask (lane k: triangle `first + k`), and `first`. Four lanes at once, the
     /// same f32 operations as [`watertight`]: a lane is dropped only if its U, V, W are
@@ -1242,10 +1230,25 @@ impl Bvh {
                 continue;
             }
             if link & LINK_COUNT != 0 {
-                let (first, tris) = self.leaf(link);
-                for (k, tri) in tris.iter().enumerate() {
-                    let k = first + k;
-                    let n = self.normals[k];
+                // From the SoA leaf (the same values as `tris` and `normals`: one array
+                // touched, not three).
+                let Some(leaf) = self.leaves.get((link >> LINK_BITS) as usize) else {
+                    continue;
+                };
+                // The plane-distance filter on four lanes first, against the bound at
+                // the leaf's entry (the bound only shrinks, so a lane it drops the scalar
+                // test below would drop too).
+                let (v, nv) = (&leaf.v, &leaf.n);
+                let h = nv[0] * (p4[0] - v[0]) + nv[1] * (p4[1] - v[1]) + nv[2] * (p4[2] - v[2]);
+                let far = (h * h).cmp_gt(f32x4::splat(bound)).move_mask() as u32;
+                let mut lanes = ((1_u32 << (link & LINK_COUNT)) - 1) & !far;
+                while lanes != 0 {
+                    let lane = lanes.trailing_zeros() as usize & 3;
+                    lanes &= lanes - 1;
+                    let k = leaf.first as usize + lane;
+                    let tri = &leaf.triangle(lane);
+                    let [nx, ny, nz] = leaf.n.map(|c| c.as_array_ref()[lane & 3]);
+                    let n = Vec3::new(nx, ny, nz);
                     let h = n.x * (p[0] - tri[0]) + n.y * (p[1] - tri[1]) + n.z * (p[2] - tri[2]);
                     if h * h > bound {
                         continue;
