@@ -7,6 +7,9 @@ script only measures it.
     harness/scripts/fetch-meshes.sh
     python3 harness/scripts/bvh-vs-embree.py [out/meshes/bunny.obj]
     cargo bench -p sss-harness --bench bvh   # ours, the same query kinds
+    # ours, timed as here (best of 7 passes over 65,536 queries):
+    cargo build --release -p sss-harness --example bvh_profile
+    target/release/examples/bvh_profile all out/meshes/bunny.obj 65536 7
 
 Query kinds, as in harness/benches/bvh.rs: incoherent closest-hit and any-hit rays (origins
 uniform in the bounding box, uniform directions), coherent camera rays (pinhole at 2.5
