@@ -24,18 +24,26 @@
 //! 32-byte binary nodes held in 64-byte sibling pairs, then collapsed into 4-wide nodes
 //! (each takes its binary children and opens the largest interior one until it has four).
 //! A 4-wide node keeps its children's boxes in SoA order, so that one pass of four-lane
-//! arithmetic, which the compiler vectorises (SSE2 `minps`/`maxps` on x86_64), tests all
-//! four; 128 bytes, two cache lines. Against the binary tree this made the incoherent
+//! SIMD arithmetic (`wide::f32x4`: SSE `minps`/`maxps` on x86_64, safe code) tests all
+//! four, and a `movemask` gives the lanes hit as bits (ANDed with the node's valid lanes);
+//! 128 bytes, two cache lines. Against the binary tree this made the incoherent
 //! closest-hit rays about 1.5× and the camera and short rays about 1.6× faster on the
 //! 69,666-triangle bunny. Triangles are copied in leaf order (nine floats each), with their
-//! unit normals and original indices alongside. Traversal is ordered (children pushed by
-//! decreasing entry distance, popped entries beyond the current best skipped); a fixed
-//! 64-entry stack, and a query that would overflow it (a pathologically deep tree, never
-//! seen on real meshes) falls back to the linear scan, so answers stay exact. Any-hit and
-//! ball queries keep node indices only and test a leaf as soon as they reach it (no order:
-//! a miss or a free ball visits every node in reach anyway), which made the ball query
+//! unit normals and original indices alongside, and each leaf also keeps its (up to four)
+//! triangles' corners in SoA order: the ray queries run the watertight test's edge
+//! functions on all four at once and the full scalar test only on the lanes that survive
+//! (the same f32 operations, so the same answers). Traversal is ordered: the nearest child
+//! hit is visited next without touching the stack, the others are pushed by decreasing
+//! entry distance (8-byte entries), and popped entries beyond the current best are skipped.
+//! Stacks are fixed arrays of 24 entries; a query that would overflow one starts again with
+//! 64, and one that would overflow that (a pathologically deep tree, never seen on real
+//! meshes) falls back to the linear scan, so answers stay exact. Any-hit and ball queries
+//! keep node indices only, test the leaves a node reaches at once and descend into its
+//! first inner child (no order: a miss or a free ball visits every node in reach anyway;
+//! nearest-first made incoherent any-hit rays 14 % dearer), which made the ball query
 //! about 1.7× faster than with ordered entries. The slab test is Ize's robust one (the far
-//! distance grown by 2γ₃).
+//! distance grown by 2γ₃). Leaf and node indices share a `u32` with the leaf size, so a
+//! mesh may have at most 2^29 triangles.
 //!
 //! ## Exits, self-intersection and t = 0
 //! The kernel's [`Surface::intersect`] asks for the first point where a segment from inside
@@ -57,6 +65,7 @@
 
 use sss_kernel::geometry::{Surface, SurfacePoint};
 use sss_kernel::Vec3;
+use wide::{f32x4, CmpEq, CmpGt, CmpLe, CmpLt};
 
 use super::{Aabb, Mesh};
 
@@ -66,9 +75,13 @@ pub const MAX_LEAF: usize = 4;
 const BINS: usize = 32;
 /// Depth beyond which the build splits at the object median (so depth ≤ 48 + 32).
 const SAH_MAX_DEPTH: usize = 48;
-/// Traversal stack entries. A query whose stack would overflow (a pathologically deep tree:
-/// never seen on real meshes) falls back to the linear scan, so answers stay exact.
+/// Traversal stack entries. A ray query starts with [`SHORT_STACK`] entries (zeroing a
+/// bigger stack is a measurable part of a short ray's cost); one that would overflow it
+/// starts again with `STACK` (the same traversal, so the same answer), and one that would
+/// overflow that (a pathologically deep tree: never seen on real meshes) falls back to
+/// the linear scan, so answers stay exact.
 const STACK: usize = 64;
+const SHORT_STACK: usize = 24;
 /// Exits are accepted down to t = −`EXIT_TOLERANCE` × diagonal (see the module docs).
 pub const EXIT_TOLERANCE: f32 = 1e-6;
 /// Ize's robust slab test ("Robust BVH Ray Traversal", JCGT 2013): the far distance grown
@@ -140,37 +153,70 @@ const EMPTY_NODE: Node = Node {
 };
 
 /// A 4-wide node: the boxes of up to four children in SoA order (so that one pass of
-/// four-lane arithmetic tests them all), and for each child either a node index
-/// (`count == 0`), a run of `count` triangles from `child` in leaf order, or nothing
-/// (`count == EMPTY`). 128 bytes, two cache lines.
+/// four-lane SIMD arithmetic tests them all), and for each child a [`link`]: a node index
+/// or a run of triangles in leaf order. `valid` has a bit for each used lane. 128 bytes,
+/// two cache lines.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
 struct Node4 {
-    min_x: [f32; 4],
-    min_y: [f32; 4],
-    min_z: [f32; 4],
-    max_x: [f32; 4],
-    max_y: [f32; 4],
-    max_z: [f32; 4],
-    child: [u32; 4],
-    count: [u32; 4],
+    min_x: f32x4,
+    min_y: f32x4,
+    min_z: f32x4,
+    max_x: f32x4,
+    max_y: f32x4,
+    max_z: f32x4,
+    link: [u32; 4],
+    valid: u32,
+    /// The lanes that are leaves.
+    leaves: u32,
 }
 
-/// `Node4::count` of an unused lane.
-const EMPTY: u32 = u32::MAX;
+/// A child link: `index << LINK_BITS | count`, where `count == 0` names the node `index`
+/// and `count > 0` the leaf `index`, of `count` triangles (at most [`MAX_LEAF`] <
+/// 2^`LINK_BITS`).
+const LINK_BITS: u32 = 3;
+const LINK_COUNT: u32 = (1 << LINK_BITS) - 1;
+/// Largest node or triangle index a link can hold.
+const MAX_LINK_INDEX: usize = (u32::MAX >> LINK_BITS) as usize;
 
-/// Unused lanes have the box {(+∞, +∞, +∞)}: no ray with t_min > −∞ enters it (the slab
-/// test gives an entry of +∞ or an exit of −∞) and its squared distance is +∞, so the
-/// queries (which keep their bounds finite) never select it and need no lane mask.
+/// A leaf: its triangles `first..first + count` (leaf order), their corners also in SoA
+/// order (a.x, a.y, a.z, b.x, …, c.z; lane k is triangle `first + k`, unused lanes
+/// repeat the last one and are masked out), so that one pass of four-lane arithmetic runs the edge
+/// tests of the watertight test on all of them.
+#[derive(Clone, Copy, Debug)]
+struct Leaf {
+    v: [f32x4; 9],
+    /// The unit normals, in SoA order (for the ball query's plane-distance filter).
+    n: [f32x4; 3],
+    first: u32,
+}
+
+const EMPTY_LEAF: Leaf = Leaf {
+    v: [f32x4::new([0.0; 4]); 9],
+    n: [f32x4::new([0.0; 4]); 3],
+    first: 0,
+};
+
+impl Leaf {
+    /// The corners of lane `k` (as in `Bvh::tris`).
+    #[inline(always)]
+    fn triangle(&self, k: usize) -> [f32; 9] {
+        self.v.map(|c| c.as_array_ref()[k & 3])
+    }
+}
+
+/// Unused lanes have the box {(+∞, +∞, +∞)} (squared distance +∞) and are masked out by
+/// `valid`.
 const EMPTY_NODE4: Node4 = Node4 {
-    min_x: [f32::INFINITY; 4],
-    min_y: [f32::INFINITY; 4],
-    min_z: [f32::INFINITY; 4],
-    max_x: [f32::INFINITY; 4],
-    max_y: [f32::INFINITY; 4],
-    max_z: [f32::INFINITY; 4],
-    child: [0; 4],
-    count: [EMPTY; 4],
+    min_x: f32x4::new([f32::INFINITY; 4]),
+    min_y: f32x4::new([f32::INFINITY; 4]),
+    min_z: f32x4::new([f32::INFINITY; 4]),
+    max_x: f32x4::new([f32::INFINITY; 4]),
+    max_y: f32x4::new([f32::INFINITY; 4]),
+    max_z: f32x4::new([f32::INFINITY; 4]),
+    link: [0; 4],
+    valid: 0,
+    leaves: 0,
 };
 
 /// The BVH. Built once from a mesh; queries take `&self` and are thread-safe.
@@ -178,6 +224,8 @@ const EMPTY_NODE4: Node4 = Node4 {
 pub struct Bvh {
     /// 4-wide nodes; the root is node 0.
     nodes: Vec<Node4>,
+    /// The leaves, with their triangles in SoA order.
+    leaves: Vec<Leaf>,
     /// Triangle corners in leaf order: a.xyz, b.xyz, c.xyz.
     tris: Vec<[f32; 9]>,
     /// Unit outward normals in leaf order.
@@ -189,25 +237,16 @@ pub struct Bvh {
     depth: usize,
 }
 
-/// A traversal stack entry: a node (`count == 0`) or a leaf's triangles, with the entry
-/// distance (ray parameter, or squared distance for point queries) used to skip it.
-#[derive(Clone, Copy)]
-struct Entry {
-    key: f32,
-    index: u32,
-    count: u32,
-}
-
-const NO_ENTRY: Entry = Entry {
-    key: 0.0,
-    index: 0,
-    count: 0,
-};
+/// A traversal stack entry: the entry distance (ray parameter, or squared distance for
+/// point queries) used to skip it, and a child link. 8 bytes.
+type Entry = (f32, u32);
 
 /// Per-ray constants.
 struct RayData {
     o: [f32; 3],
-    inv: [f32; 3],
+    /// The origin and inverse direction, each component splatted over four lanes.
+    o4: [f32x4; 3],
+    inv4: [f32x4; 3],
     /// Shear constants of the watertight test (for the axis `kz` of the largest |d|).
     sx: f32,
     sy: f32,
@@ -221,128 +260,76 @@ impl RayData {
         let d = d.to_array();
         let (kx, ky) = ((kz + 1) % 3, (kz + 2) % 3);
         let sz = 1.0 / d[kz];
+        let o = o.to_array();
         Self {
-            o: o.to_array(),
-            inv: [inv(d[0]), inv(d[1]), inv(d[2])],
+            o,
+            o4: o.map(f32x4::splat),
+            inv4: d.map(|x| f32x4::splat(inv(x))),
             sx: d[kx] * sz,
             sy: d[ky] * sz,
             sz,
         }
     }
 
-    /// Entry distances into the four boxes of a node, clipped to [t_min, t_max], and
-    /// which lanes are hit (valid children only). Four-lane arithmetic that the compiler
-    /// vectorises.
+    /// Entry distances into the four boxes of a node, clipped below to t_min, and the bit
+    /// mask of the valid lanes whose clipped interval [entry, min(exit, t_max)] is not
+    /// empty. `min`/`max` are SSE's `minps`/`maxps` (`a < b ? a : b`), lane for lane the
+    /// same operations as a scalar `if a < b { a } else { b }`.
     #[inline(always)]
-    fn slab4(&self, n: &Node4, t_min: f32, t_max: f32) -> ([f32; 4], [bool; 4]) {
-        let mut near = [0.0_f32; 4];
-        let mut hit = [false; 4];
-        for i in 0..4 {
-            let tx0 = (n.min_x[i] - self.o[0]) * self.inv[0];
-            let tx1 = (n.max_x[i] - self.o[0]) * self.inv[0];
-            let ty0 = (n.min_y[i] - self.o[1]) * self.inv[1];
-            let ty1 = (n.max_y[i] - self.o[1]) * self.inv[1];
-            let tz0 = (n.min_z[i] - self.o[2]) * self.inv[2];
-            let tz1 = (n.max_z[i] - self.o[2]) * self.inv[2];
-            let tn = fmax(
-                fmax(fmin(tx0, tx1), fmin(ty0, ty1)),
-                fmax(fmin(tz0, tz1), t_min),
-            );
-            let tf = fmin(fmin(fmax(tx0, tx1), fmax(ty0, ty1)), fmax(tz0, tz1));
-            // Grown by the rounding of both ends, whatever their signs (t_min may be < 0).
-            let tf = tf + (tf.abs() + tn.abs()) * ROBUST_MARGIN;
-            near[i] = tn;
-            hit[i] = tn <= fmin(tf, t_max);
-        }
-        (near, hit)
+    fn slab4(&self, n: &Node4, t_min: f32x4, t_max: f32x4) -> (f32x4, u32) {
+        let [ox, oy, oz] = self.o4;
+        let [ix, iy, iz] = self.inv4;
+        let tx0 = (n.min_x - ox) * ix;
+        let tx1 = (n.max_x - ox) * ix;
+        let ty0 = (n.min_y - oy) * iy;
+        let ty1 = (n.max_y - oy) * iy;
+        let tz0 = (n.min_z - oz) * iz;
+        let tz1 = (n.max_z - oz) * iz;
+        let tn = (tx0.fast_min(tx1).fast_max(ty0.fast_min(ty1)))
+            .fast_max(tz0.fast_min(tz1).fast_max(t_min));
+        let tf = tx0
+            .fast_max(tx1)
+            .fast_min(ty0.fast_max(ty1))
+            .fast_min(tz0.fast_max(tz1));
+        // Grown by the rounding of both ends, whatever their signs (t_min may be < 0).
+        let tf = tf + (tf.abs() + tn.abs()) * f32x4::splat(ROBUST_MARGIN);
+        let hit = tn.cmp_le(tf.fast_min(t_max)).move_mask() as u32;
+        (tn, hit & n.valid)
     }
 }
 
-/// Squared distances from `p` to the four boxes of a node (meaningless for unused lanes).
+/// Squared distances from `p` to the four boxes of a node, and the mask of the valid lanes
+/// within `bound`.
 #[inline(always)]
-fn distance4(n: &Node4, p: [f32; 3]) -> [f32; 4] {
-    let mut d2 = [0.0_f32; 4];
-    for i in 0..4 {
-        let dx = fmax(fmax(n.min_x[i] - p[0], p[0] - n.max_x[i]), 0.0);
-        let dy = fmax(fmax(n.min_y[i] - p[1], p[1] - n.max_y[i]), 0.0);
-        let dz = fmax(fmax(n.min_z[i] - p[2], p[2] - n.max_z[i]), 0.0);
-        d2[i] = dx * dx + dy * dy + dz * dz;
-    }
-    d2
+fn distance4(n: &Node4, p: &[f32x4; 3], bound: f32) -> (f32x4, u32) {
+    let zero = f32x4::splat(0.0);
+    let dx = (n.min_x - p[0]).fast_max(p[0] - n.max_x).fast_max(zero);
+    let dy = (n.min_y - p[1]).fast_max(p[1] - n.max_y).fast_max(zero);
+    let dz = (n.min_z - p[2]).fast_max(p[2] - n.max_z).fast_max(zero);
+    let d2 = dx * dx + dy * dy + dz * dz;
+    let take = d2.cmp_le(f32x4::splat(bound)).move_mask() as u32;
+    (d2, take & n.valid)
 }
 
-/// The selected lanes as bits 0..4 (one branch per selected lane, not one per lane).
+/// The lanes of `mask` ordered for an ordered traversal: `out[..k]` in the order they are
+/// pushed, so that the last (popped first) has the least key and equal keys pop the
+/// higher lane first (the order of a stable insertion by decreasing key). Returns k.
 #[inline(always)]
-fn lane_mask(lanes: &[bool; 4]) -> u32 {
-    u32::from(lanes[0])
-        | u32::from(lanes[1]) << 1
-        | u32::from(lanes[2]) << 2
-        | u32::from(lanes[3]) << 3
-}
-
-/// The lanes whose squared distance is at most `bound` (finite, so never an unused lane).
-#[inline(always)]
-fn valid_within(d2: &[f32; 4], bound: f32) -> [bool; 4] {
-    let mut take = [false; 4];
-    for i in 0..4 {
-        take[i] = d2[i] <= bound;
-    }
-    take
-}
-
-/// Pushes the selected lanes of a node in order of decreasing key, so that the nearest is
-/// popped first.
-#[inline(always)]
-fn push_sorted(
-    stack: &mut [Entry; STACK],
-    sp: &mut usize,
-    n: &Node4,
-    key: &[f32; 4],
-    take: &[bool; 4],
-) {
-    let mut lanes = [(0.0_f32, 0_usize); 4];
+fn order_lanes(key: &[f32; 4], mut mask: u32, out: &mut [usize; 4]) -> usize {
     let mut k = 0;
-    let mut mask = lane_mask(take);
     while mask != 0 {
         let i = mask.trailing_zeros() as usize & 3;
         mask &= mask - 1;
         // Insertion by decreasing key.
         let mut j = k;
-        while j > 0 && lanes[j - 1].0 < key[i] {
-            lanes[j] = lanes[j - 1];
+        while j > 0 && key[out[j - 1]] < key[i] {
+            out[j] = out[j - 1];
             j -= 1;
         }
-        lanes[j] = (key[i], i);
+        out[j] = i;
         k += 1;
     }
-    for &(key, i) in &lanes[..k] {
-        if *sp < STACK {
-            stack[*sp] = Entry {
-                key,
-                index: n.child[i],
-                count: n.count[i],
-            };
-            *sp += 1;
-        }
-    }
-}
-
-#[inline(always)]
-fn fmin(a: f32, b: f32) -> f32 {
-    if a < b {
-        a
-    } else {
-        b
-    }
-}
-
-#[inline(always)]
-fn fmax(a: f32, b: f32) -> f32 {
-    if a > b {
-        a
-    } else {
-        b
-    }
+    k
 }
 
 /// The axis of the largest |component| (the watertight test's `kz`).
@@ -720,27 +707,63 @@ fn collapse(pairs: &[Pair]) -> Vec<Node4> {
             let [a, b] = children(&lanes[i]);
             lanes.splice(i..=i, [a, b]);
         }
+        let mut bx = [[f32::INFINITY; 4]; 6];
         let mut node = EMPTY_NODE4;
         for (i, l) in lanes.iter().enumerate() {
-            node.min_x[i] = l.min[0];
-            node.min_y[i] = l.min[1];
-            node.min_z[i] = l.min[2];
-            node.max_x[i] = l.max[0];
-            node.max_y[i] = l.max[1];
-            node.max_z[i] = l.max[2];
+            for a in 0..3 {
+                bx[a][i] = l.min[a];
+                bx[3 + a][i] = l.max[a];
+            }
+            node.valid |= 1 << i;
             if l.count > 0 {
-                node.child[i] = l.first;
-                node.count[i] = l.count;
+                node.leaves |= 1 << i;
+                node.link[i] = l.first << LINK_BITS | l.count;
             } else {
-                node.child[i] = nodes.len() as u32;
-                node.count[i] = 0;
+                node.link[i] = (nodes.len() as u32) << LINK_BITS;
                 todo.push((*l, nodes.len()));
                 nodes.push(EMPTY_NODE4);
             }
         }
+        [
+            node.min_x, node.min_y, node.min_z, node.max_x, node.max_y, node.max_z,
+        ] = bx.map(f32x4::new);
         nodes[at] = node;
     }
     nodes
+}
+
+/// Gives each leaf lane of the nodes its [`Leaf`] (in node and lane order) and relinks it
+/// by leaf index.
+fn leaves(nodes: &mut [Node4], tris: &[[f32; 9]], normals: &[Vec3]) -> Vec<Leaf> {
+    let mut leaves = Vec::new();
+    for node in nodes {
+        for i in 0..4 {
+            let link = node.link[i];
+            let count = link & LINK_COUNT;
+            if node.valid & (1 << i) == 0 || count == 0 {
+                continue;
+            }
+            let first = link >> LINK_BITS;
+            let mut v = [[0.0_f32; 4]; 9];
+            let mut n = [[0.0_f32; 4]; 3];
+            for k in 0..4 {
+                let t = (first + k.min(count - 1)) as usize;
+                for c in 0..9 {
+                    v[c][k as usize] = tris[t][c];
+                }
+                for c in 0..3 {
+                    n[c][k as usize] = normals[t][c];
+                }
+            }
+            node.link[i] = (leaves.len() as u32) << LINK_BITS | count;
+            leaves.push(Leaf {
+                v: v.map(f32x4::new),
+                n: n.map(f32x4::new),
+                first,
+            });
+        }
+    }
+    leaves
 }
 
 fn bin_of(x: f32, lo: f32, scale: f32, bins: usize) -> usize {
@@ -781,10 +804,12 @@ fn partition<T>(slice: &mut [T], pred: impl Fn(&T) -> bool) -> usize {
 
 impl Bvh {
     /// Builds the BVH over the mesh's triangles (any mesh: validation is the caller's
-    /// business, but indices must be in range or this panics).
+    /// business, but indices must be in range, and there must be fewer than 2^29
+    /// triangles, or this panics).
     #[must_use]
     pub fn new(mesh: &Mesh) -> Self {
         let n = mesh.triangles.len();
+        assert!(n <= MAX_LINK_INDEX, "too many triangles for a BVH: {n}");
         let mut tri_bounds = Vec::with_capacity(n);
         let mut centroids = Vec::with_capacity(n);
         for i in 0..n {
@@ -816,8 +841,11 @@ impl Bvh {
         } else {
             Aabb::EMPTY
         };
+        let mut nodes = collapse(&builder.pairs);
+        let leaves = leaves(&mut nodes, &tris, &normals);
         Self {
-            nodes: collapse(&builder.pairs),
+            nodes,
+            leaves,
             tris,
             normals,
             ids: builder.indices,
@@ -869,9 +897,9 @@ impl Bvh {
         facing: Facing,
     ) -> Option<Hit> {
         match major_axis(direction) {
-            0 => self.closest_impl::<0>(origin, direction, t_min, t_max, facing),
-            1 => self.closest_impl::<1>(origin, direction, t_min, t_max, facing),
-            _ => self.closest_impl::<2>(origin, direction, t_min, t_max, facing),
+            0 => self.closest_impl::<0, SHORT_STACK>(origin, direction, t_min, t_max, facing),
+            1 => self.closest_impl::<1, SHORT_STACK>(origin, direction, t_min, t_max, facing),
+            _ => self.closest_impl::<2, SHORT_STACK>(origin, direction, t_min, t_max, facing),
         }
     }
 
@@ -886,13 +914,47 @@ impl Bvh {
         facing: Facing,
     ) -> bool {
         match major_axis(direction) {
-            0 => self.any_impl::<0>(origin, direction, t_min, t_max, facing),
-            1 => self.any_impl::<1>(origin, direction, t_min, t_max, facing),
-            _ => self.any_impl::<2>(origin, direction, t_min, t_max, facing),
+            0 => self.any_impl::<0, SHORT_STACK>(origin, direction, t_min, t_max, facing),
+            1 => self.any_impl::<1, SHORT_STACK>(origin, direction, t_min, t_max, facing),
+            _ => self.any_impl::<2, SHORT_STACK>(origin, direction, t_min, t_max, facing),
         }
     }
 
-    fn closest_impl<const KZ: usize>(
+    /// The triangles of the leaf `link` that can pass the watertight test's edge tests,
+    /// as a lane mask (lane k: triangle `first + k`), and `first`. Four lanes at once, the
+    /// same f32 operations as [`watertight`]: a lane is dropped only if its U, V, W are
+    /// all non-zero and of mixed signs, where the scalar test gives `None` too; the lanes
+    /// kept go through the scalar test, so the answers are the same bit for bit.
+    #[inline(always)]
+    fn leaf_candidates<const KZ: usize>(&self, link: u32, r: &RayData) -> (&Leaf, u32) {
+        let Some(leaf) = self.leaves.get((link >> LINK_BITS) as usize) else {
+            return (&EMPTY_LEAF, 0);
+        };
+        let kx = (KZ + 1) % 3;
+        let ky = (KZ + 2) % 3;
+        let v = &leaf.v;
+        let o = &r.o4;
+        let (sx, sy) = (f32x4::splat(r.sx), f32x4::splat(r.sy));
+        let (az, bz, cz) = (v[KZ] - o[KZ], v[3 + KZ] - o[KZ], v[6 + KZ] - o[KZ]);
+        let ax = (v[kx] - o[kx]) - sx * az;
+        let ay = (v[ky] - o[ky]) - sy * az;
+        let bx = (v[3 + kx] - o[kx]) - sx * bz;
+        let by = (v[3 + ky] - o[ky]) - sy * bz;
+        let cx = (v[6 + kx] - o[kx]) - sx * cz;
+        let cy = (v[6 + ky] - o[ky]) - sy * cz;
+        let u = cx * by - cy * bx;
+        let vv = ax * cy - ay * cx;
+        let w = bx * ay - by * ax;
+        let zero = f32x4::splat(0.0);
+        let any_zero = u.cmp_eq(zero) | vv.cmp_eq(zero) | w.cmp_eq(zero);
+        let neg = u.cmp_lt(zero) | vv.cmp_lt(zero) | w.cmp_lt(zero);
+        let pos = u.cmp_gt(zero) | vv.cmp_gt(zero) | w.cmp_gt(zero);
+        let rejected = (neg & pos).move_mask() as u32 & !(any_zero.move_mask() as u32);
+        let lanes = (1_u32 << (link & LINK_COUNT)) - 1;
+        (leaf, lanes & !rejected)
+    }
+
+    fn closest_impl<const KZ: usize, const N: usize>(
         &self,
         origin: Vec3,
         direction: Vec3,
@@ -904,52 +966,88 @@ impl Bvh {
             return None;
         }
         let r = RayData::new(origin, direction, KZ);
-        // Finite, so that unused lanes stay unhittable (see `EMPTY_NODE4`).
         let t_min = t_min.max(-f32::MAX);
+        let t_min4 = f32x4::splat(t_min);
         let flip = direction[KZ] < 0.0;
         // Finite, so that a missed box (entry +∞) never passes `t <= best_t`.
         let mut best_t = t_max.min(f32::MAX);
         let mut best: Option<Candidate> = None;
-        let mut stack = [NO_ENTRY; STACK];
-        stack[0] = Entry {
-            key: t_min,
-            index: 0,
-            count: 0,
-        };
-        let mut sp = 1;
-        while sp > 0 {
-            sp -= 1;
-            let e = stack[sp];
-            if e.key > best_t {
-                continue;
-            }
-            if e.count > 0 {
-                let first = e.index as usize;
-                let end = first + e.count as usize;
-                // `get`: an out-of-range run (impossible by construction) is skipped, never a panic.
-                let tris = self.tris.get(first..end).unwrap_or_default();
-                for (k, tri) in tris.iter().enumerate() {
-                    if let Some((u, v, w, det, t)) =
-                        watertight::<KZ>(tri, &r, t_min, best_t, facing, flip)
-                    {
-                        best_t = t / det;
-                        best = Some(Candidate {
-                            tri: (first + k) as u32,
-                            u,
-                            v,
-                            w,
-                            det,
-                        });
-                    }
+        let mut leaf = |link: u32, best_t: &mut f32| {
+            let (leaf, mut lanes) = self.leaf_candidates::<KZ>(link, &r);
+            while lanes != 0 {
+                let k = lanes.trailing_zeros() as usize & 3;
+                lanes &= lanes - 1;
+                if let Some((u, v, w, det, t)) =
+                    watertight::<KZ>(&leaf.triangle(k), &r, t_min, *best_t, facing, flip)
+                {
+                    *best_t = t / det;
+                    best = Some(Candidate {
+                        tri: leaf.first + k as u32,
+                        u,
+                        v,
+                        w,
+                        det,
+                    });
                 }
-                continue;
             }
-            let n = &self.nodes[e.index as usize];
-            let (near, hit) = r.slab4(n, t_min, best_t);
-            if sp + 4 > STACK {
-                return self.closest_hit_brute_force(origin, direction, t_min, t_max, facing);
+        };
+        // Ordered traversal: the nearest child is visited next, the others pushed by
+        // decreasing entry distance, and popped entries beyond the current best skipped.
+        // (The order, ties included, is that of pushing all hit children sorted and
+        // popping the nearest: the same triangles are tested in the same order.)
+        let mut stack: [Entry; N] = [(0.0, 0); N];
+        let mut sp = 0;
+        let mut node = 0_usize;
+        'nodes: loop {
+            let n = &self.nodes[node];
+            let (near, mask) = r.slab4(n, t_min4, f32x4::splat(best_t));
+            let rest = mask & mask.wrapping_sub(1);
+            let next = if rest == 0 {
+                // One child (or none).
+                (mask != 0).then(|| n.link[mask.trailing_zeros() as usize & 3])
+            } else {
+                if sp + 3 > N {
+                    return if N < STACK {
+                        self.closest_impl::<KZ, STACK>(origin, direction, t_min, t_max, facing)
+                    } else {
+                        self.closest_hit_brute_force(origin, direction, t_min, t_max, facing)
+                    };
+                }
+                let near = near.to_array();
+                if rest & rest.wrapping_sub(1) == 0 {
+                    // Two children, lanes i < j: the nearer is visited, j on a tie.
+                    let i = mask.trailing_zeros() as usize & 3;
+                    let j = rest.trailing_zeros() as usize & 3;
+                    let (far, nearer) = if near[i] < near[j] { (j, i) } else { (i, j) };
+                    stack[sp] = (near[far], n.link[far]);
+                    sp += 1;
+                    Some(n.link[nearer])
+                } else {
+                    let mut order = [0; 4];
+                    let k = order_lanes(&near, mask, &mut order);
+                    for &i in &order[..k - 1] {
+                        stack[sp] = (near[i], n.link[i]);
+                        sp += 1;
+                    }
+                    Some(n.link[order[k - 1]])
+                }
+            };
+            let mut next = next;
+            loop {
+                if let Some(link) = next {
+                    if link & LINK_COUNT == 0 {
+                        node = (link >> LINK_BITS) as usize;
+                        continue 'nodes;
+                    }
+                    leaf(link, &mut best_t);
+                }
+                if sp == 0 {
+                    break 'nodes;
+                }
+                sp -= 1;
+                let (key, link) = stack[sp];
+                next = (key <= best_t).then_some(link);
             }
-            push_sorted(&mut stack, &mut sp, n, &near, &hit);
         }
         let c = best?;
         let inv = 1.0 / c.det;
@@ -964,7 +1062,7 @@ impl Bvh {
         })
     }
 
-    fn any_impl<const KZ: usize>(
+    fn any_impl<const KZ: usize, const N: usize>(
         &self,
         origin: Vec3,
         direction: Vec3,
@@ -976,45 +1074,63 @@ impl Bvh {
             return false;
         }
         let r = RayData::new(origin, direction, KZ);
-        // Finite, so that unused lanes stay unhittable (see `EMPTY_NODE4`).
         let t_min = t_min.max(-f32::MAX);
         let flip = direction[KZ] < 0.0;
         let t_max = t_max.min(f32::MAX);
-        let hits = |first: u32, count: u32| {
-            let first = first as usize;
-            self.tris
-                .get(first..first + count as usize)
-                .unwrap_or_default()
-                .iter()
-                .any(|tri| watertight::<KZ>(tri, &r, t_min, t_max, facing, flip).is_some())
-        };
-        // Node indices only; leaves are tested as soon as their box is hit.
-        let mut stack = [0_u32; STACK];
-        let mut sp = 1;
-        while sp > 0 {
-            sp -= 1;
-            let n = &self.nodes[stack[sp] as usize];
-            let (_, hit) = r.slab4(n, t_min, t_max);
-            if sp + 4 > STACK {
-                return self
-                    .closest_hit_brute_force(origin, direction, t_min, t_max, facing)
-                    .is_some();
-            }
-            let mut mask = lane_mask(&hit);
-            while mask != 0 {
-                let i = mask.trailing_zeros() as usize & 3;
-                mask &= mask - 1;
-                if n.count[i] > 0 {
-                    if hits(n.child[i], n.count[i]) {
-                        return true;
-                    }
-                } else {
-                    stack[sp] = n.child[i];
-                    sp += 1;
+        let (t_min4, t_max4) = (f32x4::splat(t_min), f32x4::splat(t_max));
+        let hits = |link: u32| {
+            let (leaf, mut lanes) = self.leaf_candidates::<KZ>(link, &r);
+            while lanes != 0 {
+                let k = lanes.trailing_zeros() as usize & 3;
+                lanes &= lanes - 1;
+                if watertight::<KZ>(&leaf.triangle(k), &r, t_min, t_max, facing, flip).is_some() {
+                    return true;
                 }
             }
+            false
+        };
+        // Node indices only; leaves are tested as soon as their box is hit, then the
+        // traversal goes on into the first inner child hit, the others pushed.
+        let mut stack = [0_u32; N];
+        let mut sp = 0;
+        let mut node = 0_usize;
+        loop {
+            let n = &self.nodes[node];
+            let (_, mask) = r.slab4(n, t_min4, t_max4);
+            let mut leaves = mask & n.leaves;
+            while leaves != 0 {
+                let i = leaves.trailing_zeros() as usize & 3;
+                leaves &= leaves - 1;
+                if hits(n.link[i]) {
+                    return true;
+                }
+            }
+            let mut inner = mask & !n.leaves;
+            if inner == 0 {
+                if sp == 0 {
+                    return false;
+                }
+                sp -= 1;
+                node = stack[sp] as usize;
+                continue;
+            }
+            if sp + 3 > N {
+                return if N < STACK {
+                    self.any_impl::<KZ, STACK>(origin, direction, t_min, t_max, facing)
+                } else {
+                    self.closest_hit_brute_force(origin, direction, t_min, t_max, facing)
+                        .is_some()
+                };
+            }
+            node = (n.link[inner.trailing_zeros() as usize & 3] >> LINK_BITS) as usize;
+            inner &= inner - 1;
+            while inner != 0 {
+                let i = inner.trailing_zeros() as usize & 3;
+                inner &= inner - 1;
+                stack[sp] = n.link[i] >> LINK_BITS;
+                sp += 1;
+            }
         }
-        false
     }
 
     /// Whether some triangle comes within distance `radius` of `point` (the closed ball
@@ -1028,48 +1144,66 @@ impl Bvh {
         }
         let r2 = (radius * radius).min(f32::MAX);
         let p = point.to_array();
-        let touches = |first: u32, count: u32| {
-            let first = first as usize;
-            (first..(first + count as usize).min(self.tris.len())).any(|k| {
-                let tri = &self.tris[k];
-                let n = self.normals[k];
-                // The distance to the plane bounds the distance to the triangle below.
-                let h = n.x * (p[0] - tri[0]) + n.y * (p[1] - tri[1]) + n.z * (p[2] - tri[2]);
-                if h * h > r2 {
-                    return false;
+        let p4 = p.map(f32x4::splat);
+        let r2x4 = f32x4::splat(r2);
+        let touches = |link: u32| {
+            let Some(leaf) = self.leaves.get((link >> LINK_BITS) as usize) else {
+                return false;
+            };
+            // The distance to the plane bounds the distance to the triangle below: four
+            // lanes at once, then the exact test on the lanes within reach.
+            let (v, n) = (&leaf.v, &leaf.n);
+            let h = n[0] * (p4[0] - v[0]) + n[1] * (p4[1] - v[1]) + n[2] * (p4[2] - v[2]);
+            let far = (h * h).cmp_gt(r2x4).move_mask() as u32;
+            let mut lanes = ((1_u32 << (link & LINK_COUNT)) - 1) & !far;
+            while lanes != 0 {
+                let k = lanes.trailing_zeros() as usize & 3;
+                lanes &= lanes - 1;
+                let [a, b, c] = corners(&leaf.triangle(k));
+                if closest_on_triangle(point, a, b, c).distance_squared(point) <= r2 {
+                    return true;
                 }
-                let [a, b, c] = corners(tri);
-                closest_on_triangle(point, a, b, c).distance_squared(point) <= r2
-            })
+            }
+            false
         };
         // Node indices only: leaves within reach are tested as soon as they are seen, and
         // the order of the nodes does not matter for a free ball (the common answer), which
         // must visit every node within reach anyway.
         let mut stack = [0_u32; STACK];
-        let mut sp = 1;
-        while sp > 0 {
-            sp -= 1;
-            let n = &self.nodes[stack[sp] as usize];
-            let d2 = distance4(n, p);
-            let take = valid_within(&d2, r2);
-            if sp + 4 > STACK {
-                return f64::from(self.distance_brute_force(point)) <= f64::from(radius);
-            }
-            let mut mask = lane_mask(&take);
-            while mask != 0 {
-                let i = mask.trailing_zeros() as usize & 3;
-                mask &= mask - 1;
-                if n.count[i] > 0 {
-                    if touches(n.child[i], n.count[i]) {
-                        return true;
-                    }
-                } else {
-                    stack[sp] = n.child[i];
-                    sp += 1;
+        let mut sp = 0;
+        let mut node = 0_usize;
+        loop {
+            let n = &self.nodes[node];
+            let (_, mask) = distance4(n, &p4, r2);
+            let mut leaves = mask & n.leaves;
+            while leaves != 0 {
+                let i = leaves.trailing_zeros() as usize & 3;
+                leaves &= leaves - 1;
+                if touches(n.link[i]) {
+                    return true;
                 }
             }
+            let mut inner = mask & !n.leaves;
+            if inner == 0 {
+                if sp == 0 {
+                    return false;
+                }
+                sp -= 1;
+                node = stack[sp] as usize;
+                continue;
+            }
+            if sp + 3 > STACK {
+                return f64::from(self.distance_brute_force(point)) <= f64::from(radius);
+            }
+            node = (n.link[inner.trailing_zeros() as usize & 3] >> LINK_BITS) as usize;
+            inner &= inner - 1;
+            while inner != 0 {
+                let i = inner.trailing_zeros() as usize & 3;
+                inner &= inner - 1;
+                stack[sp] = n.link[i] >> LINK_BITS;
+                sp += 1;
+            }
         }
-        false
     }
 
     /// The surface point nearest to `point` (branch and bound, nearer child first). `None`
@@ -1080,26 +1214,41 @@ impl Bvh {
             return None;
         }
         let p = point.to_array();
+        let p4 = p.map(f32x4::splat);
         // The best squared distance in f64 (f32 cannot tell a face point at depth 1 from an
         // edge point 3e-4 beside it), and an f32 bound for pruning, loosened by the
         // rounding of the f32 box and plane distances.
         let mut best64 = f64::INFINITY;
         let mut bound = f32::MAX;
         let mut best: Option<(u32, Vec3)> = None;
-        let mut stack = [NO_ENTRY; STACK];
+        let mut stack: [Entry; STACK] = [(0.0, 0); STACK];
         let mut sp = 1;
         while sp > 0 {
             sp -= 1;
-            let e = stack[sp];
-            if e.key > bound {
+            let (key, link) = stack[sp];
+            if key > bound {
                 continue;
             }
-            if e.count > 0 {
-                let first = e.index as usize;
-                let end = first + e.count as usize;
-                for k in first..end.min(self.tris.len()) {
-                    let tri = &self.tris[k];
-                    let n = self.normals[k];
+            if link & LINK_COUNT != 0 {
+                // From the SoA leaf (the same values as `tris` and `normals`: one array
+                // touched, not three).
+                let Some(leaf) = self.leaves.get((link >> LINK_BITS) as usize) else {
+                    continue;
+                };
+                // The plane-distance filter on four lanes first, against the bound at
+                // the leaf's entry (the bound only shrinks, so a lane it drops the scalar
+                // test below would drop too).
+                let (v, nv) = (&leaf.v, &leaf.n);
+                let h = nv[0] * (p4[0] - v[0]) + nv[1] * (p4[1] - v[1]) + nv[2] * (p4[2] - v[2]);
+                let far = (h * h).cmp_gt(f32x4::splat(bound)).move_mask() as u32;
+                let mut lanes = ((1_u32 << (link & LINK_COUNT)) - 1) & !far;
+                while lanes != 0 {
+                    let lane = lanes.trailing_zeros() as usize & 3;
+                    lanes &= lanes - 1;
+                    let k = leaf.first as usize + lane;
+                    let tri = &leaf.triangle(lane);
+                    let [nx, ny, nz] = leaf.n.map(|c| c.as_array_ref()[lane & 3]);
+                    let n = Vec3::new(nx, ny, nz);
                     let h = n.x * (p[0] - tri[0]) + n.y * (p[1] - tri[1]) + n.z * (p[2] - tri[2]);
                     if h * h > bound {
                         continue;
@@ -1115,13 +1264,18 @@ impl Bvh {
                 }
                 continue;
             }
-            let n = &self.nodes[e.index as usize];
-            let d2 = distance4(n, p);
-            let take = valid_within(&d2, bound);
+            let n = &self.nodes[(link >> LINK_BITS) as usize];
+            let (d2, mask) = distance4(n, &p4, bound);
             if sp + 4 > STACK {
                 return self.closest_point_brute_force(point);
             }
-            push_sorted(&mut stack, &mut sp, n, &d2, &take);
+            let d2 = d2.to_array();
+            let mut order = [0; 4];
+            let k = order_lanes(&d2, mask, &mut order);
+            for &i in &order[..k] {
+                stack[sp] = (d2[i], n.link[i]);
+                sp += 1;
+            }
         }
         let (k, q) = best?;
         Some(ClosestPoint {
