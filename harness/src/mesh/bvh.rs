@@ -1133,6 +1133,146 @@ impl Bvh {
         }
     }
 
+    /// Every crossing of the segment from `origin` along the unit `direction` with t in
+    /// [t_min, t_max] (triangles facing either way), appended to `out` in no particular
+    /// order, at most `limit` of them: one traversal, where repeated closest-hit queries
+    /// would restart from the root for every crossing (the incidence sampler's probes).
+    /// Each hit's t and point are those [`Bvh::closest_hit`] reports for that triangle.
+    pub fn all_hits(
+        &self,
+        origin: Vec3,
+        direction: Vec3,
+        t_min: f32,
+        t_max: f32,
+        limit: usize,
+        out: &mut Vec<Hit>,
+    ) {
+        match major_axis(direction) {
+            0 => self.all_impl::<0>(origin, direction, t_min, t_max, limit, out),
+            1 => self.all_impl::<1>(origin, direction, t_min, t_max, limit, out),
+            _ => self.all_impl::<2>(origin, direction, t_min, t_max, limit, out),
+        }
+    }
+
+    fn all_impl<const KZ: usize>(
+        &self,
+        origin: Vec3,
+        direction: Vec3,
+        t_min: f32,
+        t_max: f32,
+        limit: usize,
+        out: &mut Vec<Hit>,
+    ) {
+        if self.tris.is_empty() || !origin.is_finite() || !direction.is_finite() {
+            return;
+        }
+        let r = RayData::new(origin, direction, KZ);
+        let t_min = t_min.max(-f32::MAX);
+        let flip = direction[KZ] < 0.0;
+        let t_max = t_max.min(f32::MAX);
+        let (t_min4, t_max4) = (f32x4::splat(t_min), f32x4::splat(t_max));
+        let start = out.len();
+        let leaf = |link: u32, out: &mut Vec<Hit>| {
+            let (leaf, mut lanes) = self.leaf_candidates::<KZ>(link, &r);
+            while lanes != 0 {
+                let k = lanes.trailing_zeros() as usize & 3;
+                lanes &= lanes - 1;
+                if out.len() - start >= limit {
+                    return;
+                }
+                if let Some((u, v, w, det, t)) =
+                    watertight::<KZ>(&leaf.triangle(k), &r, t_min, t_max, Facing::Both, flip)
+                {
+                    let tri = (leaf.first + k as u32) as usize;
+                    let inv = 1.0 / det;
+                    let (u, v, w) = (u * inv, v * inv, w * inv);
+                    let [pa, pb, pc] = corners(&self.tris[tri]);
+                    out.push(Hit {
+                        t: t / det,
+                        triangle: self.ids[tri],
+                        barycentric: [u, v, w],
+                        point: pa * u + pb * v + pc * w,
+                        normal: self.normals[tri],
+                    });
+                }
+            }
+        };
+        let mut stack = [0_u32; STACK];
+        let mut sp = 0;
+        let mut node = 0_usize;
+        loop {
+            let n = &self.nodes[node];
+            let (_, mask) = r.slab4(n, t_min4, t_max4);
+            let mut leaves = mask & n.leaves;
+            while leaves != 0 {
+                let i = leaves.trailing_zeros() as usize & 3;
+                leaves &= leaves - 1;
+                leaf(n.link[i], out);
+            }
+            let mut inner = mask & !n.leaves;
+            if inner == 0 {
+                if sp == 0 {
+                    return;
+                }
+                sp -= 1;
+                node = stack[sp] as usize;
+                continue;
+            }
+            if sp + 3 > STACK {
+                // Impossible for a tree of this depth; answer by brute force.
+                out.truncate(start);
+                self.all_hits_brute_force(origin, direction, t_min, t_max, limit, out);
+                return;
+            }
+            node = (n.link[inner.trailing_zeros() as usize & 3] >> LINK_BITS) as usize;
+            inner &= inner - 1;
+            while inner != 0 {
+                let i = inner.trailing_zeros() as usize & 3;
+                inner &= inner - 1;
+                stack[sp] = n.link[i] >> LINK_BITS;
+                sp += 1;
+            }
+        }
+    }
+
+    /// [`Bvh::all_hits`] by testing every triangle (for tests, and the overflow fallback).
+    pub fn all_hits_brute_force(
+        &self,
+        origin: Vec3,
+        direction: Vec3,
+        t_min: f32,
+        t_max: f32,
+        limit: usize,
+        out: &mut Vec<Hit>,
+    ) {
+        let kz = major_axis(direction);
+        let r = RayData::new(origin, direction, kz);
+        let flip = direction[kz] < 0.0;
+        let start = out.len();
+        for (k, tri) in self.tris.iter().enumerate() {
+            if out.len() - start >= limit {
+                return;
+            }
+            let hit = match kz {
+                0 => watertight::<0>(tri, &r, t_min, t_max, Facing::Both, flip),
+                1 => watertight::<1>(tri, &r, t_min, t_max, Facing::Both, flip),
+                _ => watertight::<2>(tri, &r, t_min, t_max, Facing::Both, flip),
+            };
+            if let Some((u, v, w, det, t)) = hit {
+                let inv = 1.0 / det;
+                let (u, v, w) = (u * inv, v * inv, w * inv);
+                let [pa, pb, pc] = corners(tri);
+                out.push(Hit {
+                    t: t / det,
+                    triangle: self.ids[k],
+                    barycentric: [u, v, w],
+                    point: pa * u + pb * v + pc * w,
+                    normal: self.normals[k],
+                });
+            }
+        }
+    }
+
     /// Whether some triangle comes within distance `radius` of `point` (the closed ball
     /// touches the surface). Exact up to the rounding of the point–triangle distance
     /// (Ericson §5.1.5); stops at the first such triangle. A negative or NaN radius touches

@@ -2,11 +2,11 @@
 //! gives the kernel's [`Surface`]).
 //!
 //! * `hit_from_outside`: the BVH's closest entry-facing hit (`normal · direction < 0`);
-//! * `probe`: the BVH has no all-hits query, so the closest hit (either facing) is taken
-//!   repeatedly, each time from just past the previous one (by the mesh's exit tolerance,
-//!   a millionth of its diagonal), at most [`MAX_PROBE_HITS`] times; crossings closer
-//!   together than that step merge (only at grazing edges, with a negligible effect on
-//!   the incidence sampler);
+//! * `probe`: every crossing of the segment in one BVH traversal ([`crate::mesh::Bvh::all_hits`]),
+//!   nearest first, each kept only if it lies at least the mesh's offset (a few
+//!   millionths of its diagonal) beyond the last one kept, at most [`MAX_PROBE_HITS`]:
+//!   crossings closer together than that merge (only at grazing edges, with a negligible
+//!   effect on the incidence sampler). Equal-t crossings are ordered by triangle index;
 //! * `occluded`: the BVH's any-hit query from a point offset along the normal.
 //!
 //! The kernel's two hot queries first ask a [`DistanceGrid`] (a proven lower bound D(p)
@@ -171,12 +171,22 @@ impl Geometry for MeshGeometry {
             return;
         }
         let direction = ab / length;
-        let bvh = self.surface.bvh();
-        let mut t_min = 0.0;
-        for _ in 0..MAX_PROBE_HITS {
-            let Some(h) = bvh.closest_hit(a, direction, t_min, length, Facing::Both) else {
+        // One traversal for all crossings, then the order and merging of the repeated
+        // closest-hit queries this replaces: nearest first, each next crossing at least
+        // `offset` beyond the last one kept.
+        let mut all = Vec::new();
+        self.surface
+            .bvh()
+            .all_hits(a, direction, 0.0, length, 4 * MAX_PROBE_HITS, &mut all);
+        all.sort_by(|p, q| p.t.total_cmp(&q.t).then(p.triangle.cmp(&q.triangle)));
+        let mut t_min = 0.0_f32;
+        for h in all {
+            if hits.len() >= MAX_PROBE_HITS {
                 break;
-            };
+            }
+            if h.t < t_min {
+                continue;
+            }
             hits.push(SurfacePoint {
                 point: h.point,
                 normal: h.normal,
@@ -278,5 +288,41 @@ mod tests {
         }
         // The approximation is visible: some balls touch a triangle but no vertex.
         assert!(differs > 0);
+    }
+
+    /// The one-traversal probe finds the crossings that repeated closest-hit queries
+    /// (each from just past the previous crossing) find, in the same order, with the
+    /// same points and normals.
+    #[test]
+    fn the_probe_matches_repeated_closest_hits() {
+        let mesh = builtin::bunny();
+        let geometry = MeshGeometry::new(&mesh);
+        let bvh = geometry.surface().bvh();
+        let b = bvh.bounds();
+        let mut rng = stream(13, 0);
+        let mut crossings = 0;
+        for _ in 0..5_000 {
+            let t = Vec3::new(unit_f32(&mut rng), unit_f32(&mut rng), unit_f32(&mut rng));
+            let a = b.min + b.extent() * t;
+            let d = unit(&mut rng);
+            let length = b.diagonal() * unit_f32(&mut rng);
+            let mut probe = Vec::new();
+            geometry.probe(a, a + d * length, &mut probe);
+            let direction = ((a + d * length) - a) / ((a + d * length) - a).length();
+            let span = ((a + d * length) - a).length();
+            let mut repeated = Vec::new();
+            let mut t_min = 0.0;
+            while let Some(h) = bvh.closest_hit(a, direction, t_min, span, Facing::Both) {
+                repeated.push((h.t, h.point, h.normal));
+                t_min = h.t + geometry.offset;
+            }
+            let probed: Vec<_> = probe
+                .iter()
+                .map(|p| (p.distance, p.point, p.normal))
+                .collect();
+            assert_eq!(probed, repeated, "from {a} along {d}");
+            crossings += probe.len();
+        }
+        assert!(crossings > 2_000, "{crossings}");
     }
 }
