@@ -110,13 +110,14 @@ pub struct BenchArgs {
     /// Photons per walk row (instead of --seconds; --quick: 20000).
     #[arg(long, allow_negative_numbers = true)]
     pub photons: Option<u64>,
-    /// Photons of the scaling group's slab run (default 400000, --quick 32768).
+    /// Photons of the scaling group's slab run (default 2000000: a few seconds, long enough
+    /// to see past a shared machine's noise; --quick 32768).
     #[arg(long, allow_negative_numbers = true)]
     pub scaling_photons: Option<u64>,
-    /// Side in pixels of the scaling group's render (default 128, --quick 32).
+    /// Side in pixels of the scaling group's render (default 192, --quick 32).
     #[arg(long, allow_negative_numbers = true)]
     pub scaling_resolution: Option<u32>,
-    /// Samples per pixel of the scaling group's render (default 16, --quick 2).
+    /// Samples per pixel of the scaling group's render (default 32, --quick 2).
     #[arg(long, allow_negative_numbers = true)]
     pub scaling_spp: Option<u32>,
     /// Side in pixels of the E5 renders (default 64, --quick 16).
@@ -203,15 +204,15 @@ impl BenchArgs {
         let quick = self.quick;
         let scaling_photons =
             self.scaling_photons
-                .unwrap_or(if quick { 8 * CHUNK_PHOTONS } else { 400_000 });
+                .unwrap_or(if quick { 8 * CHUNK_PHOTONS } else { 2_000_000 });
         at_least_one("scaling-photons", scaling_photons)?;
         let scaling_render = (
             check_resolution(
                 "scaling-resolution",
                 self.scaling_resolution
-                    .unwrap_or(if quick { 32 } else { 128 }),
+                    .unwrap_or(if quick { 32 } else { 192 }),
             )?,
-            self.scaling_spp.unwrap_or(if quick { 2 } else { 16 }),
+            self.scaling_spp.unwrap_or(if quick { 2 } else { 32 }),
         );
         at_least_one("scaling-spp", u64::from(scaling_render.1))?;
         let e5_render = (
