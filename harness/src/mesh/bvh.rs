@@ -954,6 +954,22 @@ impl Bvh {
         (leaf, lanes & !rejected)
     }
 
+    /// The hit on leaf-order triangle `tri` at ray parameter `t`, from the watertight
+    /// test's unnormalised barycentrics (u, v, w) and determinant `det`.
+    #[inline]
+    fn hit(&self, tri: usize, t: f32, u: f32, v: f32, w: f32, det: f32) -> Hit {
+        let inv = 1.0 / det;
+        let (u, v, w) = (u * inv, v * inv, w * inv);
+        let [pa, pb, pc] = corners(&self.tris[tri]);
+        Hit {
+            t,
+            triangle: self.ids[tri],
+            barycentric: [u, v, w],
+            point: pa * u + pb * v + pc * w,
+            normal: self.normals[tri],
+        }
+    }
+
     fn closest_impl<const KZ: usize, const N: usize>(
         &self,
         origin: Vec3,
@@ -1050,16 +1066,7 @@ impl Bvh {
             }
         }
         let c = best?;
-        let inv = 1.0 / c.det;
-        let (u, v, w) = (c.u * inv, c.v * inv, c.w * inv);
-        let [pa, pb, pc] = corners(&self.tris[c.tri as usize]);
-        Some(Hit {
-            t: best_t,
-            triangle: self.ids[c.tri as usize],
-            barycentric: [u, v, w],
-            point: pa * u + pb * v + pc * w,
-            normal: self.normals[c.tri as usize],
-        })
+        Some(self.hit(c.tri as usize, best_t, c.u, c.v, c.w, c.det))
     }
 
     fn any_impl<const KZ: usize, const N: usize>(
@@ -1184,16 +1191,7 @@ impl Bvh {
                     watertight::<KZ>(&leaf.triangle(k), &r, t_min, t_max, Facing::Both, flip)
                 {
                     let tri = (leaf.first + k as u32) as usize;
-                    let inv = 1.0 / det;
-                    let (u, v, w) = (u * inv, v * inv, w * inv);
-                    let [pa, pb, pc] = corners(&self.tris[tri]);
-                    out.push(Hit {
-                        t: t / det,
-                        triangle: self.ids[tri],
-                        barycentric: [u, v, w],
-                        point: pa * u + pb * v + pc * w,
-                        normal: self.normals[tri],
-                    });
+                    out.push(self.hit(tri, t / det, u, v, w, det));
                 }
             }
         };
@@ -1259,16 +1257,7 @@ impl Bvh {
                 _ => watertight::<2>(tri, &r, t_min, t_max, Facing::Both, flip),
             };
             if let Some((u, v, w, det, t)) = hit {
-                let inv = 1.0 / det;
-                let (u, v, w) = (u * inv, v * inv, w * inv);
-                let [pa, pb, pc] = corners(tri);
-                out.push(Hit {
-                    t: t / det,
-                    triangle: self.ids[k],
-                    barycentric: [u, v, w],
-                    point: pa * u + pb * v + pc * w,
-                    normal: self.normals[k],
-                });
+                out.push(self.hit(k, t / det, u, v, w, det));
             }
         }
     }
@@ -1459,18 +1448,7 @@ impl Bvh {
                 }
             }
         }
-        best.map(|(t, k, u, v, w, det)| {
-            let inv = 1.0 / det;
-            let (u, v, w) = (u * inv, v * inv, w * inv);
-            let [pa, pb, pc] = corners(&self.tris[k]);
-            Hit {
-                t,
-                triangle: self.ids[k],
-                barycentric: [u, v, w],
-                point: pa * u + pb * v + pc * w,
-                normal: self.normals[k],
-            }
-        })
+        best.map(|(t, k, u, v, w, det)| self.hit(k, t, u, v, w, det))
     }
 
     /// The least distance from `point` to any triangle, by brute force (f32, the same
