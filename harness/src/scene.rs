@@ -520,21 +520,14 @@ fn build(name: &str, file: SceneFile) -> Result<Scene, String> {
 
     let material = material(name, &file.material)?;
     let settings = settings(name, &file.render)?;
-    let transport = settings.transport;
-    let mut scene = Scene {
+    Ok(Scene {
         name: name.to_string(),
         camera,
-        lights: Lights {
-            lights,
-            occluders,
-            through_medium: None,
-        },
+        lights: Lights { lights, occluders },
         surface,
         material,
         settings,
-    };
-    scene.set_transport(transport);
-    Ok(scene)
+    })
 }
 
 /// `kind = "mesh"`: a mesh file (OBJ/PLY/OFF, a relative path from the working

@@ -33,7 +33,6 @@ fn probe_handoff_on_a_plane_matches_the_planar_handoff() {
             normal: Vec3::Z,
             inward: Vec3::NEG_X,
         }],
-        through_medium: None,
     };
     let n = 200_000u64;
     for (k, (x, depth)) in [(-1.0f32, 1.0f32), (0.3, 2.5), (1.5, 0.7)]
@@ -57,6 +56,7 @@ fn probe_handoff_on_a_plane_matches_the_planar_handoff() {
                     dipole: &dipole,
                     eta: medium.eta(),
                     channel: 0,
+                    through: None,
                     sampler: &mut sampler,
                 };
                 f64::from(h.uniform_diffuse(&source, &mut stream(40 + k as u64, i)))
@@ -71,6 +71,7 @@ fn probe_handoff_on_a_plane_matches_the_planar_handoff() {
                         lights: &lights,
                         eta: medium.eta(),
                         channel: 0,
+                        through: None,
                     },
                 };
                 f64::from(h.uniform_diffuse(&source, &mut stream(80 + k as u64, i)))

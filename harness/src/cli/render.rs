@@ -302,8 +302,7 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         scene.settings.max_events = m;
     }
     if let Some(t) = &args.transport {
-        let t = crate::scene::transport(t).map_err(CliError::Input)?;
-        scene.set_transport(t);
+        scene.settings.transport = crate::scene::transport(t).map_err(CliError::Input)?;
     }
     if let Some(floor) = args.shadow_roulette {
         scene.settings.shadow_roulette =

@@ -277,7 +277,6 @@ pub fn shadow_scene(
                 normal: Vec3::Z,
                 inward: Vec3::NEG_X,
             }],
-            through_medium: None,
         },
         surface: SceneSurface::HalfSpace(sss_kernel::geometry::HalfSpace),
         material: Material::grey(medium, Gloss::default()),

@@ -103,7 +103,6 @@ pub fn wedge_scene(
                 irradiance: [1.0; 3],
             }],
             occluders: vec![],
-            through_medium: None,
         },
         surface: SceneSurface::Wedge(wedge),
         material: Material::grey(medium, Gloss::default()),

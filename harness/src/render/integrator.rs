@@ -65,6 +65,8 @@ pub struct ProbeHandoff<'a, G: ?Sized> {
     pub eta: f32,
     /// The channel.
     pub channel: usize,
+    /// As in [`Lights::transmission`].
+    pub through: Option<f32>,
     /// Scratch buffers.
     pub sampler: &'a mut IncidenceSampler,
 }
@@ -84,6 +86,7 @@ impl<G: Geometry + ?Sized> Handoff for ProbeHandoff<'_, G> {
             x_i.point.point,
             x_i.point.normal,
             self.channel,
+            self.through,
         );
         if !(flux > 0.0) {
             return 0.0;
@@ -126,6 +129,7 @@ pub fn render_sample<G: Geometry + ?Sized>(
             entry.normal,
             to_viewer,
             c,
+            scene.through_medium(c),
         ));
     }
     for &c in material.traced_channels() {
@@ -189,7 +193,7 @@ fn walk<G: Geometry + ?Sized>(
         lights: &scene.lights,
         medium,
         channel,
-        roulette: scene.settings.shadow_roulette,
+        rays: scene.shadow_rays(channel),
     };
     let mut handoff = ProbeHandoff {
         geometry,
@@ -197,6 +201,7 @@ fn walk<G: Geometry + ?Sized>(
         dipole: &scene.material.dipoles[channel],
         eta: medium.eta(),
         channel,
+        through: scene.through_medium(channel),
         sampler,
     };
     // With exact transport at η = 1 a path that leaves the medium goes on in a straight
@@ -286,7 +291,7 @@ fn jensen<G: Geometry + ?Sized>(
         lights: &scene.lights,
         medium,
         channel,
-        roulette: scene.settings.shadow_roulette,
+        rays: scene.shadow_rays(channel),
     };
     if inside {
         let p = start.entry.point + start.direction * flight;
@@ -315,6 +320,7 @@ fn jensen<G: Geometry + ?Sized>(
             x_i.point.point,
             x_i.point.normal,
             channel,
+            scene.through_medium(channel),
         );
         if flux > 0.0 {
             let r_d = dipole.reduced_albedo() * pair.eval(x_i.distance);

@@ -41,8 +41,8 @@
 //! known: a light ray that crosses another part of the medium on its way is attenuated by
 //! e^(−σt·L) over its length L inside, not blocked, and a path that leaves the medium
 //! goes on in a straight line and may enter it again (the integrator follows it). With
-//! [`Lights::through_medium`] set ([`super::Transport::Exact`], the default, when every
-//! channel has η = 1), [`Lights::transmission`] follows the ray through up to
+//! `through = Some(σt)` ([`super::Transport::Exact`], the default, when every channel
+//! has η = 1: [`super::Scene::through_medium`]), [`Lights::transmission`] follows the ray through up to
 //! [`MAX_CROSSINGS`] crossings; otherwise (η ≠ 1, or [`super::Transport::Straight`]) the
 //! medium blocks it, as the straight-line model of Jensen et al. has it. On a convex
 //! medium the two agree (a ray that leaves it never meets it again).
@@ -285,11 +285,6 @@ pub struct Lights {
     pub lights: Vec<Light>,
     /// The occluders.
     pub occluders: Vec<Occluder>,
-    /// How light rays that cross the medium again are treated (module docs, "Light
-    /// through the medium"): `Some(σt per channel)` attenuates them by e^(−σt·length
-    /// inside) (exact at η = 1, set by [`super::Scene::set_transport`]); `None` lets the
-    /// medium block them (the straight-line model).
-    pub through_medium: Option<[f32; 3]>,
 }
 
 /// The most medium crossings one light ray is followed through; beyond, it counts as
@@ -299,18 +294,18 @@ pub const MAX_CROSSINGS: usize = 32;
 impl Lights {
     /// The fraction of light from the light along `toward` that reaches the surface point
     /// `x` (outward unit `normal`): 0 from behind the surface or through an occluder;
-    /// otherwise, with [`Lights::through_medium`] off, 0 or 1 as the medium blocks the
-    /// segment, and with it on, e^(−σt·L) with L the segment's length inside the medium
-    /// (0 after [`MAX_CROSSINGS`] crossings).
+    /// otherwise, with `through` = `None`, 0 or 1 as the medium blocks the segment, and
+    /// with `through` = `Some(σt)` (module docs, "Light through the medium"), e^(−σt·L)
+    /// with L the segment's length inside the medium (0 after [`MAX_CROSSINGS`] crossings).
     pub fn transmission<G: Geometry + ?Sized>(
         &self,
         geometry: &G,
         x: Vec3,
         normal: Vec3,
         toward: &Toward,
-        channel: usize,
+        through: Option<f32>,
     ) -> f32 {
-        let Some(sigma_t) = self.through_medium.map(|s| s[channel.min(2)]) else {
+        let Some(sigma_t) = through else {
             return if self.visible(geometry, x, normal, toward) {
                 1.0
             } else {
@@ -378,7 +373,8 @@ impl Lights {
     }
 
     /// E(x)·F_t(η, ω_i) summed over the lights at the surface point `x` (outward unit
-    /// `normal`): the flux per unit area crossing into the medium there, in `channel`.
+    /// `normal`): the flux per unit area crossing into the medium there, in `channel`;
+    /// `through` as in [`Lights::transmission`].
     pub fn irradiance<G: Geometry + ?Sized>(
         &self,
         geometry: &G,
@@ -386,13 +382,14 @@ impl Lights {
         x: Vec3,
         normal: Vec3,
         channel: usize,
+        through: Option<f32>,
     ) -> f32 {
         let mut total = 0.0_f32;
         for light in &self.lights {
             let Some(toward) = light.toward(x) else {
                 continue;
             };
-            let reaching = self.transmission(geometry, x, normal, &toward, channel);
+            let reaching = self.transmission(geometry, x, normal, &toward, through);
             if !(reaching > 0.0) {
                 continue;
             }
@@ -403,7 +400,7 @@ impl Lights {
     }
 
     /// The first-surface gloss radiance at `x` (outward `normal`) toward the viewer in
-    /// direction `to_viewer` (unit), in `channel`.
+    /// direction `to_viewer` (unit), in `channel`; `through` as in [`Lights::transmission`].
     #[allow(clippy::too_many_arguments)] // the shading point's context, kept flat
     pub fn gloss<G: Geometry + ?Sized>(
         &self,
@@ -414,6 +411,7 @@ impl Lights {
         normal: Vec3,
         to_viewer: Vec3,
         channel: usize,
+        through: Option<f32>,
     ) -> f32 {
         if !(gloss.ks > 0.0) {
             return 0.0;
@@ -429,7 +427,7 @@ impl Lights {
             let Some(toward) = light.toward(x) else {
                 continue;
             };
-            let reaching = self.transmission(geometry, x, normal, &toward, channel);
+            let reaching = self.transmission(geometry, x, normal, &toward, through);
             if !(reaching > 0.0) {
                 continue;
             }
@@ -450,8 +448,9 @@ impl Lights {
 
     /// The straight-line connection (module docs) from `p` inside the medium to `light`:
     /// the refracted direction at p and the light's value there (emission, F_t,
-    /// attenuation), or `None` if no light arrives. `roulette` (module docs) may draw up
-    /// to two ξ from `rng`; [`ShadowRoulette::OFF`] draws none and is exact.
+    /// attenuation), or `None` if no light arrives. `rays` carries the roulette (module
+    /// docs), which may draw up to two ξ from `rng` ([`ShadowRoulette::OFF`] draws none and
+    /// is exact), and the treatment of light through the medium.
     #[allow(clippy::too_many_arguments)] // the connection's context, kept flat
     pub fn connect<G: Geometry + ?Sized, R: Rng + ?Sized>(
         &self,
@@ -460,7 +459,7 @@ impl Lights {
         light: &Light,
         p: Vec3,
         channel: usize,
-        roulette: &ShadowRoulette,
+        rays: &ShadowRays,
         rng: &mut R,
     ) -> Option<LightSample> {
         let toward = light.toward(p)?;
@@ -471,9 +470,8 @@ impl Lights {
         };
         let eta = medium.eta();
         let mut weight = 1.0_f32;
-        let cutoff = roulette.cutoff(medium);
-        let exit: SurfacePoint = if cutoff < reach {
-            match geometry.intersect(p, toward.direction, cutoff) {
+        let exit: SurfacePoint = if rays.cutoff < reach {
+            match geometry.intersect(p, toward.direction, rays.cutoff) {
                 Some(exit) => exit,
                 None => {
                     if !(unit_f32(rng) < ShadowRoulette::SURVIVAL) {
@@ -506,8 +504,8 @@ impl Lights {
         if !(attenuation > 0.0) {
             return None;
         }
-        if attenuation < roulette.floor {
-            let survival = attenuation / roulette.floor;
+        if attenuation < rays.floor {
+            let survival = attenuation / rays.floor;
             if !(unit_f32(rng) < survival) {
                 return None;
             }
@@ -517,7 +515,7 @@ impl Lights {
             distance: toward.distance - exit.distance,
             ..toward
         };
-        let reaching = self.transmission(geometry, exit.point, exit.normal, &rest, channel);
+        let reaching = self.transmission(geometry, exit.point, exit.normal, &rest, rays.through);
         if !(reaching > 0.0) {
             return None;
         }
@@ -571,6 +569,41 @@ impl ShadowRoulette {
     }
 }
 
+impl ShadowRoulette {
+    /// The shadow rays of connections in `medium`: this floor, its cut-off length there
+    /// (once per walk, not per connection) and `through` as in [`Lights::transmission`].
+    #[must_use]
+    pub fn rays(&self, medium: &Medium, through: Option<f32>) -> ShadowRays {
+        ShadowRays {
+            floor: self.floor,
+            cutoff: self.cutoff(medium),
+            through,
+        }
+    }
+}
+
+/// A light connection's shadow rays in one channel's medium: the roulette's floor and
+/// cut-off length ([`ShadowRoulette::rays`]) and how light that crosses the medium again
+/// is treated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadowRays {
+    /// T_f ([`ShadowRoulette::floor`]).
+    pub floor: f32,
+    /// [`ShadowRoulette::cutoff`] in the medium.
+    pub cutoff: f32,
+    /// `Some(σt)`: attenuated through the medium; `None`: blocked.
+    pub through: Option<f32>,
+}
+
+impl ShadowRays {
+    /// Exact connections (no roulette) through a medium that blocks light.
+    pub const EXACT: Self = Self {
+        floor: 0.0,
+        cutoff: f32::INFINITY,
+        through: None,
+    };
+}
+
 impl Default for ShadowRoulette {
     fn default() -> Self {
         Self {
@@ -589,8 +622,8 @@ pub struct StraightConnection<'a, G: ?Sized> {
     pub medium: &'a Medium,
     /// The RGB channel (0, 1, 2).
     pub channel: usize,
-    /// The shadow-ray roulette.
-    pub roulette: ShadowRoulette,
+    /// This channel's shadow rays ([`ShadowRoulette::rays`]).
+    pub rays: ShadowRays,
 }
 
 impl<G: Geometry + ?Sized> Connection for StraightConnection<'_, G> {
@@ -604,7 +637,7 @@ impl<G: Geometry + ?Sized> Connection for StraightConnection<'_, G> {
                 &self.lights.lights[0],
                 point,
                 self.channel,
-                &self.roulette,
+                &self.rays,
                 rng,
             ),
             _ => {
@@ -615,7 +648,7 @@ impl<G: Geometry + ?Sized> Connection for StraightConnection<'_, G> {
                     &self.lights.lights[k],
                     point,
                     self.channel,
-                    &self.roulette,
+                    &self.rays,
                     rng,
                 )?;
                 sample.value *= n as f32;
@@ -635,12 +668,20 @@ pub struct SurfaceIrradiance<'a, G: ?Sized> {
     pub eta: f32,
     /// The RGB channel.
     pub channel: usize,
+    /// As in [`Lights::transmission`].
+    pub through: Option<f32>,
 }
 
 impl<G: Geometry + ?Sized> Irradiance for SurfaceIrradiance<'_, G> {
     fn irradiance(&mut self, point: Vec3, normal: Vec3) -> f32 {
-        self.lights
-            .irradiance(self.geometry, self.eta, point, normal, self.channel)
+        self.lights.irradiance(
+            self.geometry,
+            self.eta,
+            point,
+            normal,
+            self.channel,
+            self.through,
+        )
     }
 }
 
@@ -661,10 +702,9 @@ mod tests {
                 normal: Vec3::Z,
                 inward: Vec3::NEG_X,
             }],
-            through_medium: None,
         };
-        let lit = lights.irradiance(&HalfSpace, 1.0, Vec3::new(0.1, 3.0, 0.0), Vec3::Z, 0);
-        let dark = lights.irradiance(&HalfSpace, 1.0, Vec3::new(-0.1, 3.0, 0.0), Vec3::Z, 0);
+        let lit = lights.irradiance(&HalfSpace, 1.0, Vec3::new(0.1, 3.0, 0.0), Vec3::Z, 0, None);
+        let dark = lights.irradiance(&HalfSpace, 1.0, Vec3::new(-0.1, 3.0, 0.0), Vec3::Z, 0, None);
         assert!((lit - 1.0).abs() < 2e-3, "{lit}");
         assert_eq!(dark, 0.0);
     }
@@ -677,7 +717,6 @@ mod tests {
                 irradiance: [2.0; 3],
             }],
             occluders: vec![],
-            through_medium: None,
         };
         let medium = Medium::new(0.5, 0.5, 0.0, 1.0).unwrap();
         let s = lights
@@ -687,7 +726,7 @@ mod tests {
                 &lights.lights[0],
                 Vec3::new(0.0, 0.0, -1.5),
                 0,
-                &ShadowRoulette::OFF,
+                &ShadowRays::EXACT,
                 &mut sss_kernel::rng::stream(1, 0),
             )
             .unwrap();
@@ -707,7 +746,6 @@ mod tests {
                 irradiance: [1.0; 3],
             }],
             occluders: vec![],
-            through_medium: None,
         };
         let medium = Medium::new(0.1, 9.9, 0.0, 1.0).unwrap(); // σt = 10
         let roulette = ShadowRoulette::new(1e-2).unwrap(); // cut-off ln(100)/10 ≈ 0.46
@@ -725,7 +763,7 @@ mod tests {
                         &lights.lights[0],
                         Vec3::new(0.0, 0.0, -depth),
                         0,
-                        &roulette,
+                        &roulette.rays(&medium, None),
                         &mut rng,
                     )
                     .map_or(0.0, |s| f64::from(s.value));
@@ -782,25 +820,32 @@ mod tests {
                 .map(|t| [t[0] + base, t[1] + base, t[2] + base]),
         );
         let geometry = MeshGeometry::new(&mesh);
-        let mut lights = Lights {
+        let lights = Lights {
             lights: vec![Light::Directional {
                 direction: Vec3::NEG_Z,
                 irradiance: [1.0; 3],
             }],
             occluders: vec![],
-            through_medium: Some([2.0; 3]),
         };
         let toward = lights.lights[0].toward(Vec3::new(0.2, 0.3, 1.0)).unwrap();
         let x = Vec3::new(0.2, 0.3, 1.0); // on B's top face, under A
-        let through = lights.transmission(&geometry, x, Vec3::Z, &toward, 0);
+        let through = lights.transmission(&geometry, x, Vec3::Z, &toward, Some(2.0));
         assert!((through - (-2.0_f32 * 0.5).exp()).abs() < 1e-5, "{through}");
         let beside = lights.lights[0].toward(Vec3::new(5.0, 0.0, 1.0)).unwrap();
         assert_eq!(
-            lights.transmission(&geometry, Vec3::new(5.0, 0.0, 1.0), Vec3::Z, &beside, 0),
+            lights.transmission(
+                &geometry,
+                Vec3::new(5.0, 0.0, 1.0),
+                Vec3::Z,
+                &beside,
+                Some(2.0)
+            ),
             1.0
         );
-        lights.through_medium = None;
-        assert_eq!(lights.transmission(&geometry, x, Vec3::Z, &toward, 0), 0.0);
+        assert_eq!(
+            lights.transmission(&geometry, x, Vec3::Z, &toward, None),
+            0.0
+        );
     }
 
     #[test]

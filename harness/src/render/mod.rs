@@ -40,7 +40,7 @@ use sss_kernel::hybrid::SourcePlacement;
 pub use camera::{Camera, Projection};
 pub use film::{Film, PASS_SPP};
 pub use geometry::{Geometry, SceneSurface};
-pub use light::{Gloss, Light, Lights, Occluder, ShadowRoulette};
+pub use light::{Gloss, Light, Lights, Occluder, ShadowRays, ShadowRoulette};
 pub use material::Material;
 
 use film::{pass_count, pass_samples};
@@ -101,7 +101,7 @@ pub struct RenderSettings {
     /// [`light`]'s "Shadow-ray roulette").
     pub shadow_roulette: ShadowRoulette,
     /// Light and paths that meet the medium again ([`light`]'s "Light through the
-    /// medium"). Set it with [`Scene::set_transport`], which also updates the lights.
+    /// medium"; [`Scene::through_medium`], [`Scene::follows_reentry`]).
     pub transport: Transport,
 }
 
@@ -160,15 +160,22 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// Sets the transport and the lights' treatment of the medium to match: light
-    /// through the medium is attenuated iff the transport is exact and every channel has
-    /// η = 1.
-    pub fn set_transport(&mut self, transport: Transport) {
-        self.settings.transport = transport;
-        self.lights.through_medium = self.follows_reentry().then(|| {
-            let m = &self.material.media;
-            [m[0].sigma_t(), m[1].sigma_t(), m[2].sigma_t()]
-        });
+    /// How light rays treat the medium they cross again, in `channel` (the `through` of
+    /// [`Lights::transmission`]): `Some(σt)` of that channel's medium, attenuated, iff
+    /// [`Scene::follows_reentry`]; `None`, blocked, otherwise.
+    #[must_use]
+    pub fn through_medium(&self, channel: usize) -> Option<f32> {
+        self.follows_reentry()
+            .then(|| self.material.media[channel.min(2)].sigma_t())
+    }
+
+    /// The light connections' shadow rays in `channel` (once per walk).
+    #[must_use]
+    pub fn shadow_rays(&self, channel: usize) -> ShadowRays {
+        self.settings.shadow_roulette.rays(
+            &self.material.media[channel.min(2)],
+            self.through_medium(channel),
+        )
     }
 
     /// Whether eye paths that leave the medium are followed back into it: exact
