@@ -17,39 +17,11 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use sss_harness::mesh::query_sets::QuerySets;
 use sss_harness::mesh::{builtin, Bvh, Facing, KdSurface, Mesh, MeshSurface};
 use sss_kernel::geometry::Surface;
-use sss_kernel::rng::{stream, unit_f32, Stream};
-use sss_kernel::Vec3;
 
 const BATCH: usize = 1 << 14;
-
-fn uniform_direction(rng: &mut Stream) -> Vec3 {
-    let z = 1.0 - 2.0 * unit_f32(rng);
-    let phi = std::f32::consts::TAU * unit_f32(rng);
-    let s = (1.0 - z * z).max(0.0).sqrt();
-    Vec3::new(s * phi.cos(), s * phi.sin(), z)
-}
-
-fn point_in(rng: &mut Stream, min: Vec3, max: Vec3) -> Vec3 {
-    min + (max - min) * Vec3::new(unit_f32(rng), unit_f32(rng), unit_f32(rng))
-}
-
-/// Points inside the mesh: a ray's first crossing is an exit.
-fn interior_points(bvh: &Bvh, n: usize, rng: &mut Stream) -> Vec<Vec3> {
-    let b = bvh.bounds();
-    let mut points = Vec::with_capacity(n);
-    while points.len() < n {
-        let p = point_in(rng, b.min, b.max);
-        let d = uniform_direction(rng);
-        if let Some(h) = bvh.closest_hit(p, d, 0.0, f32::INFINITY, Facing::Both) {
-            if h.normal.dot(d) > 0.0 {
-                points.push(p);
-            }
-        }
-    }
-    points
-}
 
 fn meshes() -> Vec<(String, Mesh)> {
     let mut out = vec![("builtin-bunny-3674".to_string(), builtin::bunny())];
@@ -77,41 +49,13 @@ fn bench(c: &mut Criterion) {
         let surface = MeshSurface::new(&mesh);
         let kd = KdSurface::new(&mesh);
         let bvh = surface.bvh();
-        let bounds = bvh.bounds();
-        let diagonal = bounds.diagonal();
-        let mut rng = stream(2005, 0);
-
-        let incoherent: Vec<(Vec3, Vec3)> = (0..BATCH)
-            .map(|_| {
-                let o = point_in(&mut rng, bounds.min, bounds.max);
-                (o, uniform_direction(&mut rng))
-            })
-            .collect();
-        // A pinhole camera at 2.5 diagonals on the +z side, looking at the centre, 26° fov,
-        // 128 × 128 pixels in scanline order.
-        let side = (BATCH as f64).sqrt() as usize;
-        let eye = bounds.center() + Vec3::new(0.0, 0.2, 2.5) * diagonal;
-        let forward = (bounds.center() - eye).normalize();
-        let right = forward.cross(Vec3::Y).normalize();
-        let up = right.cross(forward);
-        let half = (13.0_f32).to_radians().tan();
-        let camera: Vec<(Vec3, Vec3)> = (0..side * side)
-            .map(|k| {
-                let (i, j) = (k % side, k / side);
-                let x = (2.0 * (i as f32 + 0.5) / side as f32 - 1.0) * half;
-                let y = (1.0 - 2.0 * (j as f32 + 0.5) / side as f32) * half;
-                (eye, (forward + right * x + up * y).normalize())
-            })
-            .collect();
-        let interior = interior_points(bvh, BATCH, &mut rng);
-        let short: Vec<(Vec3, Vec3, f32)> = interior
-            .iter()
-            .map(|&o| {
-                let t = -(1.0 - unit_f32(&mut rng)).ln() * diagonal / 100.0;
-                (o, uniform_direction(&mut rng), t)
-            })
-            .collect();
-        let radius = diagonal / 100.0;
+        let QuerySets {
+            incoherent,
+            camera,
+            interior,
+            short,
+            radius,
+        } = QuerySets::new(bvh, BATCH);
         let hit_rate = camera
             .iter()
             .filter(|(o, d)| bvh.any_hit(*o, *d, 0.0, f32::INFINITY, Facing::Both))

@@ -16,79 +16,10 @@
 use std::hash::{Hash, Hasher};
 use std::time::Instant;
 
+use sss_harness::mesh::query_sets::QuerySets;
 use sss_harness::mesh::{builtin, Bvh, Facing, Mesh, MeshSurface};
 use sss_kernel::geometry::Surface;
-use sss_kernel::rng::{stream, unit_f32, Stream};
 use sss_kernel::Vec3;
-
-fn uniform_direction(rng: &mut Stream) -> Vec3 {
-    let z = 1.0 - 2.0 * unit_f32(rng);
-    let phi = std::f32::consts::TAU * unit_f32(rng);
-    let s = (1.0 - z * z).max(0.0).sqrt();
-    Vec3::new(s * phi.cos(), s * phi.sin(), z)
-}
-
-fn point_in(rng: &mut Stream, min: Vec3, max: Vec3) -> Vec3 {
-    min + (max - min) * Vec3::new(unit_f32(rng), unit_f32(rng), unit_f32(rng))
-}
-
-struct Sets {
-    incoherent: Vec<(Vec3, Vec3)>,
-    camera: Vec<(Vec3, Vec3)>,
-    interior: Vec<Vec3>,
-    short: Vec<(Vec3, Vec3, f32)>,
-    radius: f32,
-}
-
-fn sets(bvh: &Bvh, n: usize) -> Sets {
-    let bounds = bvh.bounds();
-    let diagonal = bounds.diagonal();
-    let mut rng = stream(2005, 0);
-    let incoherent = (0..n)
-        .map(|_| {
-            let o = point_in(&mut rng, bounds.min, bounds.max);
-            (o, uniform_direction(&mut rng))
-        })
-        .collect();
-    let side = (n as f64).sqrt() as usize;
-    let eye = bounds.center() + Vec3::new(0.0, 0.2, 2.5) * diagonal;
-    let forward = (bounds.center() - eye).normalize();
-    let right = forward.cross(Vec3::Y).normalize();
-    let up = right.cross(forward);
-    let half = (13.0_f32).to_radians().tan();
-    let camera = (0..side * side)
-        .map(|k| {
-            let (i, j) = (k % side, k / side);
-            let x = (2.0 * (i as f32 + 0.5) / side as f32 - 1.0) * half;
-            let y = (1.0 - 2.0 * (j as f32 + 0.5) / side as f32) * half;
-            (eye, (forward + right * x + up * y).normalize())
-        })
-        .collect();
-    let mut interior = Vec::with_capacity(n);
-    while interior.len() < n {
-        let p = point_in(&mut rng, bounds.min, bounds.max);
-        let d = uniform_direction(&mut rng);
-        if let Some(h) = bvh.closest_hit(p, d, 0.0, f32::INFINITY, Facing::Both) {
-            if h.normal.dot(d) > 0.0 {
-                interior.push(p);
-            }
-        }
-    }
-    let short = interior
-        .iter()
-        .map(|&o| {
-            let t = -(1.0 - unit_f32(&mut rng)).ln() * diagonal / 100.0;
-            (o, uniform_direction(&mut rng), t)
-        })
-        .collect();
-    Sets {
-        incoherent,
-        camera,
-        interior,
-        short,
-        radius: diagonal / 100.0,
-    }
-}
 
 /// A cheap FNV-style fold (SipHash would cost as much as a short ray).
 struct Fold(u64);
@@ -217,7 +148,7 @@ fn main() {
     }
     let surface = MeshSurface::new(&mesh);
     let bvh = surface.bvh();
-    let s = sets(bvh, n);
+    let s = QuerySets::new(bvh, n);
     let all = kind == "all";
     let report = |name: &str, count: usize, f: &dyn Fn() -> u64| {
         if all || kind == name {

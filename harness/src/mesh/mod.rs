@@ -21,6 +21,7 @@ pub mod kdtree;
 mod obj;
 mod off;
 mod ply;
+pub mod query_sets;
 mod validate;
 
 use std::fmt;

@@ -219,12 +219,7 @@ mod tests {
     use crate::mesh::builtin;
     use sss_kernel::rng::{stream, unit_f32};
 
-    fn unit(rng: &mut sss_kernel::rng::Stream) -> Vec3 {
-        let z = 1.0 - 2.0 * unit_f32(rng);
-        let phi = std::f32::consts::TAU * unit_f32(rng);
-        let s = (1.0 - z * z).max(0.0).sqrt();
-        Vec3::new(s * phi.cos(), s * phi.sin(), z)
-    }
+    use crate::mesh::query_sets::uniform_direction as unit;
 
     /// With and without the distance grid, the kernel's queries give the same answers
     /// bit for bit, from points inside, near and outside the mesh, for segment lengths
