@@ -3,29 +3,13 @@
 //! *Radiative Transfer*, 1960), within 4 standard errors, for α ∈ {0.5, 0.9, 0.99} (issue 3
 //! acceptance).
 //!
-//! H is computed independently of the kernel from Chandrasekhar's closed form for
-//! isotropic scattering, ln H(μ) = −(μ/π) ∫₀^{π/2} ln(1 − α θ cot θ) / (cos²θ + μ² sin²θ) dθ,
-//! by composite Simpson (checked against an iteration of the H-equation
-//! H(μ) = 1 + (α/2) μ H(μ) ∫₀¹ H(μ')/(μ + μ') dμ' to 1e-6: H(1) = 1.25126, 1.85010,
-//! 2.47279 for α = 0.5, 0.9, 0.99).
+//! H is computed independently of the kernel from Chandrasekhar's closed form
+//! (`sss_harness::experiment::chandrasekhar`).
 
 mod common;
 
 use common::{f, sss_json};
-
-fn chandrasekhar_h(albedo: f64, mu: f64) -> f64 {
-    let n = 20_000; // even
-    let h = std::f64::consts::FRAC_PI_2 / n as f64;
-    let integrand = |t: f64| {
-        let t_cot_t = if t == 0.0 { 1.0 } else { t / t.tan() };
-        (1.0 - albedo * t_cot_t).ln() / (t.cos().powi(2) + mu * mu * t.sin().powi(2))
-    };
-    let mut sum = integrand(0.0) + integrand(std::f64::consts::FRAC_PI_2);
-    for i in 1..n {
-        sum += if i % 2 == 1 { 4.0 } else { 2.0 } * integrand(i as f64 * h);
-    }
-    (-(mu / std::f64::consts::PI) * sum * h / 3.0).exp()
-}
+use sss_harness::experiment::chandrasekhar::chandrasekhar_h;
 
 #[test]
 fn h_function_matches_its_tabulated_values() {

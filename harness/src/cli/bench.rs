@@ -10,8 +10,9 @@
 //!   error, and photons per CPU-second of the thread ([`thread_cpu_seconds`], steadier
 //!   than wall-clock rates on a shared machine). For g = 0 the exact value
 //!   1 − H(1)·√(1 − α) (Chandrasekhar's H-function for isotropic scattering,
-//!   [`chandrasekhar_h`]) gives each estimate's deviation in standard errors (MC must
-//!   be unbiased; the hybrid's deviation is the dipole's approximation, not noise).
+//!   [`crate::experiment::chandrasekhar`]) gives each estimate's deviation in standard
+//!   errors (MC must be unbiased; the hybrid's deviation is the dipole's approximation,
+//!   not noise).
 //!   Then the hybrid/MC ratios at σs/σa = 1000 (issue 7 targets: ≥ 50× fewer events
 //!   per photon, ≥ 30× more photons/s).
 //! * `scaling`: wall time on 1 and on `--threads` threads of an E1 slab run (pure MC,
@@ -52,6 +53,7 @@ use sss_kernel::{Medium, Vec3};
 
 use super::figures::{e5_scene, E5_VARIANTS};
 use super::{at_least_one, CliError};
+use crate::experiment::chandrasekhar::exact_reflectance;
 use crate::experiment::events::ratio_medium;
 use crate::experiment::slab::{pencil_beam, run_slab, Rings, SlabConfig, SlabMethod};
 use crate::parallel::{Runner, CHUNK_PHOTONS};
@@ -250,41 +252,6 @@ impl BenchArgs {
             seed: self.seed,
         })
     }
-}
-
-/// Chandrasekhar's H-function for isotropic scattering with single-scattering albedo
-/// `albedo` in [0, 1), from his closed form
-/// ln H(μ) = −(μ/π) ∫₀^{π/2} ln(1 − α θ cot θ) / (cos²θ + μ² sin²θ) dθ by composite
-/// Simpson (20,000 intervals, f64): the same formula as the reflectance test
-/// (`harness/tests/reflectance.rs`), checked there against an iteration of the
-/// H-equation; H(1) = 1.25126, 1.85010, 2.47279 for α = 0.5, 0.9, 0.99.
-#[must_use]
-pub fn chandrasekhar_h(albedo: f64, mu: f64) -> f64 {
-    let n = 20_000; // even
-    let h = std::f64::consts::FRAC_PI_2 / f64::from(n);
-    let integrand = |t: f64| {
-        let t_cot_t = if t == 0.0 { 1.0 } else { t / t.tan() };
-        (1.0 - albedo * t_cot_t).ln() / (t.cos().powi(2) + mu * mu * t.sin().powi(2))
-    };
-    let mut sum = integrand(0.0) + integrand(std::f64::consts::FRAC_PI_2);
-    for i in 1..n {
-        let weight = if i % 2 == 1 { 4.0 } else { 2.0 };
-        sum += weight * integrand(f64::from(i) * h);
-    }
-    (-(mu / std::f64::consts::PI) * sum * h / 3.0).exp()
-}
-
-/// The exact total diffuse reflectance 1 − H(1)·√(1 − α) of an index-matched (η = 1),
-/// isotropically scattering (g = 0) half-space under normal incidence; `None` for other
-/// media (no closed form). α is taken from the medium's f32 coefficients.
-#[must_use]
-pub fn exact_reflectance(medium: &Medium) -> Option<f64> {
-    if medium.g() != 0.0 || medium.eta() != 1.0 {
-        return None;
-    }
-    let (s, a) = (f64::from(medium.sigma_s()), f64::from(medium.sigma_a()));
-    let albedo = s / (s + a);
-    (albedo < 1.0).then(|| 1.0 - chandrasekhar_h(albedo, 1.0) * (1.0 - albedo).sqrt())
 }
 
 /// The CPU time the calling thread has run, in seconds, from Linux's
@@ -566,7 +533,7 @@ pub struct Scaling {
     /// CPU seconds / wall seconds at each: the cores the run actually got (on a loaded
     /// machine, the 2-thread run may get far fewer than 2, which caps its speedup).
     pub cores_obtained: [Option<f64>; 2],
-    /// seconds[0] / seconds[1].
+    /// `seconds[0] / seconds[1]`.
     pub speedup: f64,
     /// Whether the two results are bit-identical.
     pub identical: bool,
@@ -948,22 +915,6 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn h_function_matches_its_tabulated_values() {
-        assert!((chandrasekhar_h(0.5, 1.0) - 1.25126).abs() < 1e-5);
-        assert!((chandrasekhar_h(0.9, 1.0) - 1.85010).abs() < 1e-5);
-        assert!((chandrasekhar_h(0.99, 1.0) - 2.47279).abs() < 1e-5);
-    }
-
-    #[test]
-    fn exact_only_for_isotropic_index_matched_media() {
-        let m = ratio_medium(100.0, 0.0, 1.0).unwrap();
-        let r = exact_reflectance(&m).unwrap();
-        assert!(r > 0.7 && r < 0.8, "{r}");
-        assert!(exact_reflectance(&ratio_medium(100.0, 0.5, 1.0).unwrap()).is_none());
-        assert!(exact_reflectance(&ratio_medium(100.0, 0.0, 1.3).unwrap()).is_none());
-    }
 
     #[test]
     fn grouped_thousands() {

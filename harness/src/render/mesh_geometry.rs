@@ -1,4 +1,4 @@
-//! [`Geometry`] for a closed triangle mesh, over its [`Bvh`] ([`MeshSurface`] already
+//! [`Geometry`] for a closed triangle mesh, over its [`Bvh`](crate::mesh::Bvh) ([`MeshSurface`] already
 //! gives the kernel's [`Surface`]).
 //!
 //! * `hit_from_outside`: the BVH's closest entry-facing hit (`normal · direction < 0`);
