@@ -93,20 +93,11 @@ impl MeshGeometry {
         }
     }
 
-    /// The lower bound on the distance from `p` to the surface (0 without a grid).
-    #[must_use]
-    pub fn free_radius(&self, p: Vec3) -> f32 {
-        self.grid.as_ref().map_or(0.0, |g| g.lower_bound(p))
-    }
-
     /// Whether the grid proves every point within `r` of `p` inside the medium's open
     /// interior or exterior (no surface within r); `false` without a grid.
     #[inline]
     fn proven_free(&self, p: Vec3, r: f32) -> bool {
-        match &self.grid {
-            Some(g) => g.exceeds(p, r),
-            None => false,
-        }
+        self.grid.as_ref().is_some_and(|g| g.exceeds(p, r))
     }
 
     /// The mesh surface (and its BVH).
@@ -240,7 +231,7 @@ mod tests {
             let p = b.min - b.extent() * 0.05 + b.extent() * 1.1 * t;
             let d = unit(&mut rng);
             let length = diagonal * 1e-3 * 1e3_f32.powf(unit_f32(&mut rng));
-            if length < with.free_radius(p) {
+            if length < with.grid.as_ref().map_or(0.0, |g| g.lower_bound(p)) {
                 answered += 1;
             }
             assert_eq!(
