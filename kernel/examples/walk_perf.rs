@@ -18,11 +18,12 @@ use std::time::Instant;
 use sss_kernel::geometry::{HalfSpace, SurfacePoint};
 use sss_kernel::hybrid::{IsotropicSource, SourcePlacement};
 use sss_kernel::walk::{photon_walk, refract_in, Method, PathStart, Tally, WalkConfig};
+use sss_kernel::dipole::Dipole;
 use sss_kernel::{rng, Medium, Vec3};
 
-/// Weight that leaves, plus w_iso at a switch (the hybrid's dipole share is not evaluated:
-/// the benchmark times the walk).
-struct Weight(f64);
+/// Weight that leaves, plus w_iso at a switch; the source itself is kept for the
+/// `hybrid-dipole` mode.
+struct Weight(f64, Option<IsotropicSource>);
 
 impl Tally for Weight {
     fn exit(&mut self, _: Vec3, _: Vec3, weight: f32) {
@@ -30,18 +31,20 @@ impl Tally for Weight {
     }
     fn switch(&mut self, source: &IsotropicSource) {
         self.0 += f64::from(source.weight);
+        self.1 = Some(*source);
     }
 }
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if args.len() != 5 {
-        eprintln!("usage: walk_perf <sigma_s/sigma_a> <g> mc|hybrid <photons>");
+        eprintln!("usage: walk_perf <sigma_s/sigma_a> <g> mc|hybrid|hybrid-dipole <photons>");
         std::process::exit(2);
     }
     let ratio: f32 = args[1].parse().expect("σs/σa");
     let g: f32 = args[2].parse().expect("g");
-    let hybrid = args[3] == "hybrid";
+    let with_dipole = args[3] == "hybrid-dipole";
+    let hybrid = args[3] == "hybrid" || with_dipole;
     let photons: u64 = args[4].parse().expect("photons");
     let seed: u64 = std::env::var("SEED").map_or(1, |v| v.parse().expect("SEED"));
 
@@ -62,19 +65,23 @@ fn main() {
         Method::MonteCarlo
     });
 
-    let mut tally = Weight(0.0);
+    let dipole = Dipole::new(&medium);
+    let mut tally = Weight(0.0, None);
+    let mut radius_sum = 0.0_f64;
     let (mut events, mut sum, mut sum2) = (0_u64, 0.0_f64, 0.0_f64);
     let t0 = Instant::now();
     for i in 0..photons {
         let before = tally.0;
-        let summary = photon_walk(
-            &medium,
-            &HalfSpace,
-            &config,
-            &start,
-            &mut tally,
-            &mut rng::stream(seed, i),
-        );
+        let mut rng = rng::stream(seed, i);
+        let summary = photon_walk(&medium, &HalfSpace, &config, &start, &mut tally, &mut rng);
+        if let (true, Some(source)) = (with_dipole, tally.1.take()) {
+            // What `sss bench` does per switch: the corrected pair, its total and one
+            // exact radius sample.
+            let pair = source.dipole(&dipole);
+            let (xi_term, xi_radius) = rng::unit_f32_pair(&mut rng);
+            let sample = pair.sample_radius(xi_term, xi_radius);
+            radius_sum += pair.total() * f64::from(sample.radius);
+        }
         events += u64::from(summary.events);
         let w = tally.0 - before;
         sum += w;
@@ -86,6 +93,9 @@ fn main() {
     let stderr = libm::sqrt((sum2 / n - mean * mean) / (n - 1.0));
     println!("R {mean:.6} +- {stderr:.6}");
     println!("events {events}");
+    if with_dipole {
+        println!("radius sum {radius_sum:.6}");
+    }
     println!(
         "ratio {ratio} g {g} {}: {:.0} photons/s, {:.2} events/photon, {:.1} M events/s",
         args[3],
