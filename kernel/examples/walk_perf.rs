@@ -15,10 +15,10 @@
 
 use std::time::Instant;
 
+use sss_kernel::dipole::Dipole;
 use sss_kernel::geometry::{HalfSpace, SurfacePoint};
 use sss_kernel::hybrid::{IsotropicSource, SourcePlacement};
 use sss_kernel::walk::{photon_walk, refract_in, Method, PathStart, Tally, WalkConfig};
-use sss_kernel::dipole::Dipole;
 use sss_kernel::{rng, Medium, Vec3};
 
 /// Weight that leaves, plus w_iso at a switch; the source itself is kept for the
@@ -79,8 +79,8 @@ fn main() {
             // exact radius sample.
             let pair = source.dipole(&dipole);
             let (xi_term, xi_radius) = rng::unit_f32_pair(&mut rng);
-            let sample = pair.sample_radius(xi_term, xi_radius);
-            radius_sum += pair.total() * f64::from(sample.radius);
+            let radius = pair.sample_radius_only(xi_term, xi_radius);
+            radius_sum += pair.total() * f64::from(radius);
         }
         events += u64::from(summary.events);
         let w = tally.0 - before;

@@ -9,11 +9,11 @@
 //!
 //! * c < −40: ω(c) = e^c (1 − e^c + …) and e^c < 2⁻⁵⁷, so ω(c) = e^c to rounding.
 //! * −40 ≤ c ≤ 1 (so ω(c) ≤ 1): the guess is the series of ω about −∞ (c ≤ −2) or about
-//!   c = 1 (−2 < c ≤ 1); it is refined by three Halley steps on x·eˣ = e^c. Working with
+//!   c = 1 (−2 < c ≤ 1); it is refined by two Halley steps on x·eˣ = e^c. Working with
 //!   x·eˣ rather than x + ln x keeps the residual free of the cancellation between ln x and
 //!   c, so the result carries the full relative precision of e^c.
 //! * c > 1: the guess is the asymptotic series c − ln c + ln c / c + ln c (ln c − 2)/(2c²);
-//!   it is refined by three steps of the quartic iteration of Fritsch, Shafer and Crowley
+//!   it is refined by two steps of the quartic iteration of Fritsch, Shafer and Crowley
 //!   (CACM 16(2), 1973) on x + ln x = c.
 //!
 //! Every step is a `libm` call or a plain arithmetic operation (SPEC §8), so the result is
@@ -22,13 +22,15 @@
 //! c ∈ [−708, f64::MAX].
 
 /// Halley steps for −40 ≤ c ≤ 1 (each roughly triples the number of correct digits; the
-/// worst initial guess, at c = −2, is 4.4 % off). Two already reach the final accuracy
-/// (measured: ≤ 2.4 ulp); the third is margin.
-const HALLEY_STEPS: usize = 3;
+/// worst initial guess, at c = −2, is 4.4 % off). Two reach the final accuracy: measured
+/// against mpmath at 3,000 of the 12,264 c where two and three steps differ (a dense grid
+/// of [−45, 15] and a log grid up to 1e308), at most 2.4 ulp with two steps of either kind
+/// and 2.0 with three.
+const HALLEY_STEPS: usize = 2;
 /// Fritsch–Shafer–Crowley steps for c > 1 (each quadruples the number of correct digits;
-/// the worst initial guess, near c = 1.26, is 4.5 % off). Two already reach the final
-/// accuracy (measured: ≤ 1.2 ulp); the third is margin.
-const FSC_STEPS: usize = 3;
+/// the worst initial guess, near c = 1.26, is 4.5 % off). Two reach the final accuracy
+/// (measured with the Halley steps above).
+const FSC_STEPS: usize = 2;
 /// Below this, ω(c) = e^c to within rounding (the first correction, −e^{2c}, is relative
 /// e^c < 4.3e−18 < 2⁻⁵⁴).
 const EXP_ONLY_BELOW: f64 = -40.0;

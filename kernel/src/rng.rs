@@ -48,15 +48,8 @@ pub const fn stream_state(seed: u64, index: u64) -> [u64; 4] {
 pub fn stream(seed: u64, index: u64) -> Stream {
     let words = stream_state(seed, index);
     let mut bytes = [0u8; 32];
-    let mut k = 0;
-    while k < 4 {
-        let le = words[k].to_le_bytes();
-        let mut j = 0;
-        while j < 8 {
-            bytes[8 * k + j] = le[j];
-            j += 1;
-        }
-        k += 1;
+    for (chunk, word) in bytes.chunks_exact_mut(8).zip(words) {
+        chunk.copy_from_slice(&word.to_le_bytes());
     }
     Xoshiro256PlusPlus::from_seed(bytes)
 }

@@ -924,3 +924,78 @@ const VALUE_BITS: [u64; 7] = [
     0x353d_8f07,           // sample (0.99, 0.999): area_pdf
     0x4001_a9dc_7698_f4a2, // ω(3)
 ];
+
+// ---------------------------------------------------------------------------------------
+// The shortcuts of the per-source path (issue 7): they must give what the general
+// constructors and samplers give.
+
+#[test]
+fn sample_radius_only_is_sample_radius_without_densities() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(41);
+    let mut pairs: Vec<DipolePair> = media()
+        .flat_map(|(_, _, _, m)| {
+            let d = Dipole::new(&m);
+            [*d.pair(), d.corrected(0.1), d.corrected(7.0)]
+        })
+        .collect();
+    // A point-mass real term, σtr = 0, and a virtual source above the real one.
+    pairs.extend([
+        DipolePair::new(0.3, 0.0, 1.0),
+        DipolePair::new(0.0, 1.0, 2.0),
+        DipolePair::new(2.0, 3.0, 1.0),
+    ]);
+    for pair in &pairs {
+        for _ in 0..2_000 {
+            let (xt, xr) = (unit_f32(&mut rng), unit_f32(&mut rng));
+            let full = pair.sample_radius(xt, xr);
+            let only = pair.sample_radius_only(xt, xr);
+            assert_eq!(
+                only.to_bits(),
+                full.radius.to_bits(),
+                "{pair:?} ({xt}, {xr})"
+            );
+        }
+    }
+}
+
+#[test]
+fn corrected_pairs_split_like_the_general_constructor() {
+    // Dipole::corrected reuses R_d's term split (gap σtr·4AD) instead of computing the gap
+    // of each pair: the probabilities and totals must agree with DipolePair::new's, whose gap
+    // σtr·((z + 4AD) − z) differs only by the rounding of the sum.
+    let mut worst = 0.0f64;
+    for (_, _, _, m) in media() {
+        let d = Dipole::new(&m);
+        for z in [1e-6f32, 0.01, 0.5, 1.0, 3.0, 40.0, 1e4] {
+            let fast = d.corrected(z);
+            let zr = f64::from(z);
+            let general = DipolePair::new(fast.sigma_tr(), zr, zr + d.four_a_d());
+            assert_eq!((fast.z_r(), fast.z_v()), (general.z_r(), general.z_v()));
+            let e = rel(fast.p_real(), general.p_real())
+                .max(rel(fast.p_virtual(), general.p_virtual()))
+                .max(rel(fast.total(), general.total()));
+            worst = worst.max(e);
+            // The gap differs by the rounding of z + 4AD: up to ulp(z + 4AD) / 4AD, 3e−13 here.
+            assert!(e < 1e-12, "z {z}: {fast:?} vs {general:?} ({e:e})");
+        }
+    }
+    println!("worst corrected split vs DipolePair::new {worst:e}");
+}
+
+#[test]
+fn term_split_keeps_small_probabilities_and_totals_exact() {
+    // P(virtual) = q/(1 + q) with q = e^(−σtr (z_v − z_r)) and the total
+    // e^(−σtr z_r)(1 + q)/2, against the same closed forms in 50-digit arithmetic (mpmath):
+    // σtr = 2, z_r = 1, z_v = 1 + gap/2.
+    for (gap, p_virtual, total) in [
+        // (σtr (z_v − z_r), 1/(1 + e^gap), (e^−2 + e^(−2 − gap))/2)
+        (1.0, 0.268_941_421_369_995_1, 0.092_561_175_802_238_32),
+        (40.0, 4.248_354_255_291_589e-18, 0.067_667_641_618_306_35),
+        (700.0, 9.859_676_543_759_769e-305, 0.067_667_641_618_306_35),
+    ] {
+        let pair = DipolePair::new(2.0, 1.0, 1.0 + gap / 2.0);
+        assert!(rel(pair.p_virtual(), p_virtual) < 4e-16, "{gap}: {pair:?}");
+        assert!(rel(pair.p_real() + pair.p_virtual(), 1.0) < 3e-16);
+        assert!(rel(pair.total(), total) < 4e-16, "{gap}: {}", pair.total());
+    }
+}

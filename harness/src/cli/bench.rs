@@ -432,7 +432,7 @@ fn trace(
             let pair = source.dipole(dipole);
             let w = f64::from(source.weight) * pair.total();
             let (xi_term, xi_radius) = (unit_f32(&mut rng), unit_f32(&mut rng));
-            (w, f64::from(pair.sample_radius(xi_term, xi_radius).radius))
+            (w, f64::from(pair.sample_radius_only(xi_term, xi_radius)))
         } else {
             (0.0, 0.0)
         };

@@ -680,7 +680,7 @@ fn sample_nearest(
     for _ in 0..NEAREST_SAMPLES {
         let (xi_term, xi_radius) = (unit_f32(rng), unit_f32(rng));
         let phi = std::f64::consts::TAU * unit_f64(rng);
-        let radius = f64::from(pair.sample_radius(xi_term, xi_radius).radius);
+        let radius = f64::from(pair.sample_radius_only(xi_term, xi_radius));
         let (cos, sin) = (libm::cos(phi) * radius, libm::sin(phi) * radius);
         let point: [f64; 3] = core::array::from_fn(|k| centre[k] + (t[k] * cos + b[k] * sin));
         let distance = libm::sqrt(point[0] * point[0] + point[1] * point[1] + point[2] * point[2]);

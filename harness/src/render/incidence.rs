@@ -111,7 +111,7 @@ impl IncidenceSampler {
             (2, b, n, t)
         };
         let r_max = profile_reach(profile);
-        let r = f64::from(profile.sample_radius(xi_term, xi_radius).radius);
+        let r = f64::from(profile.sample_radius_only(xi_term, xi_radius));
         if !(r < r_max) {
             return None;
         }

@@ -64,7 +64,7 @@ impl<E: Irradiance> Handoff for PlanarHandoff<'_, E> {
     fn uniform_diffuse<R: Rng + ?Sized>(&mut self, source: &IsotropicSource, rng: &mut R) -> f32 {
         let pair = source.dipole(self.dipole);
         let (xi_term, xi_radius, xi_phi) = (unit_f32(rng), unit_f32(rng), unit_f32(rng));
-        let radius = pair.sample_radius(xi_term, xi_radius).radius;
+        let radius = pair.sample_radius_only(xi_term, xi_radius);
         let (sin_phi, cos_phi) = libm::sincosf(core::f32::consts::TAU * xi_phi);
         let frame = Frame::from_normal(source.normal);
         let x_i =
