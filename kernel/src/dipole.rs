@@ -288,34 +288,41 @@ pub fn sample_source_radius(sigma_tr: f64, z: f64, u: f64) -> f64 {
         // σtr = 0 (or σtr z below the f64 range): (z/d) = u, d − z = z (1 − u)/u.
         z * ((1.0 - u) / u)
     } else {
-        // The optical excess τ = σtr (d − z) solves h(τ) = τ + log1p(τ/a) − L = 0.
+        // The optical excess τ = σtr (d − z) solves h(τ) = τ + log1p(τ/a) − L = 0 with
+        // L = −ln u. Its guess is σtr d = ω(c), c = ln a + a + L = ln(a/u) + a: one log
+        // where a/u is a normal f64.
+        let guess = if a > DEEP_OPTICAL_DEPTH {
+            None
+        } else {
+            let a_over_u = a / u;
+            let log_a_over_u = if a_over_u.is_finite() && a_over_u >= f64::MIN_POSITIVE {
+                libm::log(a_over_u)
+            } else {
+                libm::log(a) - libm::log(u)
+            };
+            let c = log_a_over_u + a;
+            let tau = wright_omega(c) - a;
+            // ω carries c's rounding, about |c| ulp relative, besides its own 2.4 ulp;
+            // y − a = τ multiplies that by y/τ = (a + τ)/τ. Within 16 ulp is enough (the
+            // radius is within 4e−15), so the guess is kept when (|c| + 2.5)(a + τ) ≤ 16 τ
+            // (which needs τ > 0).
+            if (c.abs() + 2.5) * (a + tau) <= 16.0 * tau {
+                return finish_radius(tau / s, z);
+            }
+            Some(tau)
+        };
+        // Otherwise Newton repairs it. The root lies in [L a/(1 + a), L]
+        // (0 ≤ log1p(x) ≤ x); h is increasing and concave, so from any point Newton lands
+        // left of the root and then climbs to it monotonically, and clamping to the
+        // bracket keeps it there. The residual carries no cancellation between y and a.
         let big_l = -libm::log(u); // > 0
-                                   // The root lies in [L a/(1 + a), L] (0 ≤ log1p(x) ≤ x).
         let lower = if a > DEEP_OPTICAL_DEPTH {
             big_l
         } else {
             big_l * (a / (1.0 + a))
         };
-        // Whether the guess is already as precise as Newton would make it.
-        let mut precise = false;
-        let mut tau = if a > DEEP_OPTICAL_DEPTH {
-            big_l
-        } else {
-            let c = libm::log(a) + a + big_l;
-            let y = wright_omega(c); // σtr d
-            let tau = (y - a).max(lower).min(big_l); // a cancelled y − a is clamped
-                                                     // ω carries c's rounding, about |c| ulp relative, besides its own 2.4 ulp;
-                                                     // y − a = τ multiplies that by y/τ = (a + τ)/τ. Within 16 ulp is enough (the
-                                                     // radius is within 4e−15), so Newton is skipped when (|c| + 2.5)(a + τ) ≤ 16 τ.
-            precise = (c.abs() + 2.5) * (a + tau) <= 16.0 * tau;
-            tau
-        };
-        // Otherwise Newton repairs the cancellation: h is increasing and concave, so from
-        // any point Newton lands left of the root and then climbs to it monotonically;
-        // clamping to the bracket keeps it there. The residual carries no cancellation
-        // between y and a.
-        let steps = if precise { 0 } else { NEWTON_STEPS };
-        for _ in 0..steps {
+        let mut tau = guess.unwrap_or(big_l).max(lower).min(big_l);
+        for _ in 0..NEWTON_STEPS {
             let ratio = tau / a;
             let log_ratio = if ratio.is_finite() {
                 libm::log1p(ratio)
@@ -329,8 +336,13 @@ pub fn sample_source_radius(sigma_tr: f64, z: f64, u: f64) -> f64 {
         }
         tau / s
     };
+    finish_radius(t, z)
+}
+
+/// r = sqrt(t (t + 2z)) from the excess t = d − z of a source at depth z, in the product
+/// form where t (t + 2z) would overflow or leave the normal range.
+fn finish_radius(t: f64, z: f64) -> f64 {
     let p = t * (t + 2.0 * z);
-    // The product form where t (t + 2z) would overflow or leave the normal range.
     let r = if p.is_finite() && p >= f64::MIN_POSITIVE {
         libm::sqrt(p)
     } else {

@@ -758,6 +758,12 @@ pub fn dipole_sampler(data: &[u8]) {
     let dipole = Dipole::new(&m);
     let s = dipole.sample_radius(xi_term, xi_radius);
     finite_nonneg("radius", f64::from(s.radius));
+    // The densities-free sampler is the same radius, bit for bit.
+    assert_eq!(
+        dipole.sample_radius_only(xi_term, xi_radius).to_bits(),
+        s.radius.to_bits(),
+        "sample_radius_only({xi_term:e}, {xi_radius:e})"
+    );
     finite_nonneg("pdf", f64::from(s.pdf));
     finite_nonneg("area_pdf", f64::from(s.area_pdf));
     if (0.0..1.0).contains(&xi_radius) && m.reduced_albedo() > 0.0 {
