@@ -51,7 +51,7 @@
 //! spp = 16
 //! seed = 1
 //! max_events = 100000
-//! shadow_roulette = 1e-3      # transmittance floor of the shadow rays' (unbiased)
+//! shadow_roulette = 0.1       # transmittance floor of the shadow rays' (unbiased)
 //!                             #   Russian roulette; 0 = exact connections
 //! transport = "exact"         # at eta = 1: light through the medium is attenuated and
 //!                             #   paths that leave it may re-enter; "straight": the

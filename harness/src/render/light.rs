@@ -540,8 +540,11 @@ impl ShadowRoulette {
     /// Exact connections: no roulette, no ξ drawn.
     pub const OFF: Self = Self { floor: 0.0 };
 
-    /// The default floor, 10⁻³ (cut-off length ln(10³)/σt ≈ 6.9 mean free paths).
-    pub const DEFAULT_FLOOR: f32 = 1e-3;
+    /// The default floor, 0.1 (cut-off length ln 10/σt ≈ 2.3 mean free paths). Chosen by
+    /// efficiency (BENCHMARKS.md, "Shadow-ray roulette floor"): against 10⁻³, on the thick
+    /// bunny anchor the relative RMSE per sample rises by 1.5 % and the instructions per
+    /// sample fall by 32 % (pure MC); on the thin bunny 0.9 % and 11 %.
+    pub const DEFAULT_FLOOR: f32 = 0.1;
 
     /// The probability that a connection with no exit within the cut-off survives.
     pub const SURVIVAL: f32 = 0.1;
@@ -797,7 +800,7 @@ mod tests {
         let medium = Medium::new(0.1, 9.9, 0.0, 1.0).unwrap();
         assert_eq!(ShadowRoulette::OFF.cutoff(&medium), f32::INFINITY);
         let cut = ShadowRoulette::default().cutoff(&medium);
-        assert!((cut - 1e3_f32.ln() / 10.0).abs() < 1e-6, "{cut}");
+        assert!((cut - 10_f32.ln() / 10.0).abs() < 1e-6, "{cut}");
         let refractive = Medium::new(0.1, 9.9, 0.0, 1.3).unwrap();
         assert_eq!(ShadowRoulette::default().cutoff(&refractive), f32::INFINITY);
     }
