@@ -256,13 +256,14 @@ fn source_area_density(s: f64, z: f64, r: f64) -> f64 {
 /// (SPEC §5). With a uniform ξ ∈ [0, 1), pass u = 1 − ξ.
 ///
 /// Method: with a = σtr z, the optical excess t = σtr (d − z) solves
-/// `t + ln(1 + t/a) = −ln u`. A Wright omega gives the guess
-/// (σtr d = ω(ln(σtr z) + σtr z − ln u), the log-domain form of SPEC's Lambert W, which
-/// cannot overflow). Where that guess may be more than 16 ulp off (σtr d − a cancels
-/// when t is small against a, and the rounding of ω's argument c = ln(σtr z) + σtr z − ln u
-/// shows when |c| is large), one Newton step on the equation in t, whose residual has no
-/// cancellation when t ≪ a, restores it: r is within 4e−15 (relative) of the exact
-/// inverse either way (measured against a two-step Newton on 400 000 random cases). σtr z > 1e17 starts from t = −ln u; σtr z = 0 (σtr = 0) is the closed form d = z/u. Finally
+/// `t + ln(1 + t/a) = −ln u`. A Wright omega gives the guess σtr d = ω(c) with
+/// c = ln(σtr z/u) + σtr z, the log-domain form of SPEC's Lambert W, which cannot
+/// overflow. Where that guess may be more than 16 ulp off (σtr d − a cancels when t is
+/// small against a, and the rounding of c shows when |c| is large), one Newton step on
+/// the equation in t, whose residual has no cancellation when t ≪ a, restores it. Either
+/// way r is within 4e−15 (relative) of the exact inverse (measured against a two-step
+/// Newton on 400 000 random cases: at most 2.4e−15). σtr z > 1e17 starts Newton from
+/// t = −ln u; σtr z = 0 (σtr = 0) is the closed form d = z/u. Finally
 /// r = sqrt((d − z)(d + z)).
 ///
 /// u = 1 (and u > 1, and NaN) gives r = 0; u ≤ 0 is treated as the smallest positive
