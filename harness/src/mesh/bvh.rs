@@ -29,10 +29,14 @@
 //! 128 bytes, two cache lines. Against the binary tree this made the incoherent
 //! closest-hit rays about 1.5× and the camera and short rays about 1.6× faster on the
 //! 69,666-triangle bunny. Triangles are copied in leaf order (nine floats each), with their
-//! unit normals and original indices alongside, and each leaf also keeps its (up to four)
-//! triangles' corners in SoA order: the ray queries run the watertight test's edge
-//! functions on all four at once and the full scalar test only on the lanes that survive
-//! (the same f32 operations, so the same answers). Traversal is ordered: the nearest child
+//! unit normals and original indices alongside (for the brute-force references), and the
+//! queries read them from leaf packets: four lanes of corners and normals in SoA order (192
+//! bytes, 64-byte aligned), into which the leaves of each node are packed first fit (most
+//! leaves hold two triangles, so one packet a leaf was 2.7× the memory: packing made the
+//! incoherent closest-hit rays about 1.35× faster in wall clock at the same instruction
+//! count). The ray queries run the watertight test's edge functions on all four lanes at
+//! once and the full scalar test only on the lanes of the leaf that survive (the same f32
+//! operations, so the same answers). Traversal is ordered: the nearest child
 //! hit is visited next without touching the stack, the others are pushed by decreasing
 //! entry distance (8-byte entries), and popped entries beyond the current best are skipped.
 //! Stacks are fixed arrays of 24 entries; a query that would overflow one starts again with
@@ -43,7 +47,7 @@
 //! nearest-first made incoherent any-hit rays 14 % dearer), which made the ball query
 //! about 1.7× faster than with ordered entries. The slab test is Ize's robust one (the far
 //! distance grown by 2γ₃). Leaf and node indices share a `u32` with the leaf size, so a
-//! mesh may have at most 2^29 triangles.
+//! mesh may have at most 2^28 triangles.
 //!
 //! ## Exits, self-intersection and t = 0
 //! The kernel's [`Surface::intersect`] asks for the first point where a segment from inside
@@ -171,30 +175,31 @@ struct Node4 {
     leaves: u32,
 }
 
-/// A child link: `index << LINK_BITS | count`, where `count == 0` names the node `index`
-/// and `count > 0` the leaf `index`, of `count` triangles (at most [`MAX_LEAF`] <
-/// 2^`LINK_BITS`).
-const LINK_BITS: u32 = 3;
-const LINK_COUNT: u32 = (1 << LINK_BITS) - 1;
+/// A child link: `index << LINK_BITS | lanes`, where `lanes == 0` names the node `index`
+/// and `lanes > 0` the triangles of leaf packet `index` in those lanes (a contiguous
+/// run; during the build, before packing, `lanes` holds the leaf's triangle count and
+/// `index` its first triangle in leaf order).
+const LINK_BITS: u32 = 4;
+const LINK_LANES: u32 = (1 << LINK_BITS) - 1;
 /// Largest node or triangle index a link can hold.
 const MAX_LINK_INDEX: usize = (u32::MAX >> LINK_BITS) as usize;
 
-/// A leaf: its triangles `first..first + count` (leaf order), their corners also in SoA
-/// order (a.x, a.y, a.z, b.x, …, c.z; lane k is triangle `first + k`, unused lanes
-/// repeat the last one and are masked out), so that one pass of four-lane arithmetic runs the edge
-/// tests of the watertight test on all of them.
+/// A leaf packet: the triangles of up to four leaves (siblings in one node where they
+/// fit), one triangle a lane, their corners in SoA order (a.x, a.y, a.z, b.x, …, c.z;
+/// unused lanes are zero and masked out), so that one pass of four-lane arithmetic runs
+/// the edge tests of the watertight test on all of them; a leaf is a run of lanes. 192
+/// bytes, three cache lines.
 #[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
 struct Leaf {
     v: [f32x4; 9],
-    /// The unit normals, in SoA order (for the ball query's plane-distance filter).
+    /// The unit normals, in SoA order (the plane-distance filters, and the hit's normal).
     n: [f32x4; 3],
-    first: u32,
 }
 
 const EMPTY_LEAF: Leaf = Leaf {
     v: [f32x4::new([0.0; 4]); 9],
     n: [f32x4::new([0.0; 4]); 3],
-    first: 0,
 };
 
 impl Leaf {
@@ -202,6 +207,13 @@ impl Leaf {
     #[inline(always)]
     fn triangle(&self, k: usize) -> [f32; 9] {
         self.v.map(|c| c.as_array_ref()[k & 3])
+    }
+
+    /// The unit normal of lane `k` (as in `Bvh::normals`).
+    #[inline(always)]
+    fn normal(&self, k: usize) -> Vec3 {
+        let [x, y, z] = self.n.map(|c| c.as_array_ref()[k & 3]);
+        Vec3::new(x, y, z)
     }
 }
 
@@ -224,8 +236,10 @@ const EMPTY_NODE4: Node4 = Node4 {
 pub struct Bvh {
     /// 4-wide nodes; the root is node 0.
     nodes: Vec<Node4>,
-    /// The leaves, with their triangles in SoA order.
+    /// The leaf packets, with their triangles in SoA order.
     leaves: Vec<Leaf>,
+    /// Mesh index of each packet lane's triangle.
+    leaf_ids: Vec<[u32; 4]>,
     /// Triangle corners in leaf order: a.xyz, b.xyz, c.xyz.
     tris: Vec<[f32; 9]>,
     /// Unit outward normals in leaf order.
@@ -717,7 +731,7 @@ fn collapse(pairs: &[Pair]) -> Vec<Node4> {
             node.valid |= 1 << i;
             if l.count > 0 {
                 node.leaves |= 1 << i;
-                node.link[i] = l.first << LINK_BITS | l.count;
+                node.link[i] = l.first << LINK_BITS | l.count; // packed by `leaves`
             } else {
                 node.link[i] = (nodes.len() as u32) << LINK_BITS;
                 todo.push((*l, nodes.len()));
@@ -732,38 +746,58 @@ fn collapse(pairs: &[Pair]) -> Vec<Node4> {
     nodes
 }
 
-/// Gives each leaf lane of the nodes its [`Leaf`] (in node and lane order) and relinks it
-/// by leaf index.
-fn leaves(nodes: &mut [Node4], tris: &[[f32; 9]], normals: &[Vec3]) -> Vec<Leaf> {
+/// Packs the leaves of the nodes into [`Leaf`] packets (in node order; the leaves of one
+/// node first fit, in lane order, into the packets opened for that node) and relinks each
+/// leaf lane by its packet and lanes. The order of the triangles within a leaf is kept.
+fn leaves(
+    nodes: &mut [Node4],
+    tris: &[[f32; 9]],
+    normals: &[Vec3],
+    ids: &[u32],
+) -> (Vec<Leaf>, Vec<[u32; 4]>) {
     let mut leaves = Vec::new();
+    let mut leaf_ids = Vec::new();
     for node in nodes {
+        // The packets opened for this node: (index, lanes used).
+        let mut open: Vec<(usize, u32)> = Vec::with_capacity(4);
         for i in 0..4 {
             let link = node.link[i];
-            let count = link & LINK_COUNT;
+            let count = link & LINK_LANES;
             if node.valid & (1 << i) == 0 || count == 0 {
                 continue;
             }
             let first = link >> LINK_BITS;
-            let mut v = [[0.0_f32; 4]; 9];
-            let mut n = [[0.0_f32; 4]; 3];
-            for k in 0..4 {
-                let t = (first + k.min(count - 1)) as usize;
+            let slot = match open.iter_mut().find(|(_, used)| *used + count <= 4) {
+                Some(slot) => slot,
+                None => {
+                    open.push((leaves.len(), 0));
+                    leaves.push(EMPTY_LEAF);
+                    leaf_ids.push([0; 4]);
+                    open.last_mut().expect("just pushed")
+                }
+            };
+            let (p, used) = *slot;
+            slot.1 += count;
+            let leaf = &mut leaves[p];
+            let mut v = leaf.v.map(f32x4::to_array);
+            let mut n = leaf.n.map(f32x4::to_array);
+            for k in 0..count {
+                let t = (first + k) as usize;
+                let lane = (used + k) as usize;
                 for c in 0..9 {
-                    v[c][k as usize] = tris[t][c];
+                    v[c][lane] = tris[t][c];
                 }
                 for c in 0..3 {
-                    n[c][k as usize] = normals[t][c];
+                    n[c][lane] = normals[t][c];
                 }
+                leaf_ids[p][lane] = ids[t];
             }
-            node.link[i] = (leaves.len() as u32) << LINK_BITS | count;
-            leaves.push(Leaf {
-                v: v.map(f32x4::new),
-                n: n.map(f32x4::new),
-                first,
-            });
+            leaf.v = v.map(f32x4::new);
+            leaf.n = n.map(f32x4::new);
+            node.link[i] = (p as u32) << LINK_BITS | ((1 << count) - 1) << used;
         }
     }
-    leaves
+    (leaves, leaf_ids)
 }
 
 fn bin_of(x: f32, lo: f32, scale: f32, bins: usize) -> usize {
@@ -804,7 +838,7 @@ fn partition<T>(slice: &mut [T], pred: impl Fn(&T) -> bool) -> usize {
 
 impl Bvh {
     /// Builds the BVH over the mesh's triangles (any mesh: validation is the caller's
-    /// business, but indices must be in range, and there must be fewer than 2^29
+    /// business, but indices must be in range, and there must be fewer than 2^28
     /// triangles, or this panics).
     #[must_use]
     pub fn new(mesh: &Mesh) -> Self {
@@ -842,10 +876,11 @@ impl Bvh {
             Aabb::EMPTY
         };
         let mut nodes = collapse(&builder.pairs);
-        let leaves = leaves(&mut nodes, &tris, &normals);
+        let (leaves, leaf_ids) = leaves(&mut nodes, &tris, &normals, &builder.indices);
         Self {
             nodes,
             leaves,
+            leaf_ids,
             tris,
             normals,
             ids: builder.indices,
@@ -950,14 +985,30 @@ impl Bvh {
         let neg = u.cmp_lt(zero) | vv.cmp_lt(zero) | w.cmp_lt(zero);
         let pos = u.cmp_gt(zero) | vv.cmp_gt(zero) | w.cmp_gt(zero);
         let rejected = (neg & pos).move_mask() as u32 & !(any_zero.move_mask() as u32);
-        let lanes = (1_u32 << (link & LINK_COUNT)) - 1;
-        (leaf, lanes & !rejected)
+        (leaf, link & LINK_LANES & !rejected)
     }
 
-    /// The hit on leaf-order triangle `tri` at ray parameter `t`, from the watertight
-    /// test's unnormalised barycentrics (u, v, w) and determinant `det`.
+    /// The hit on the triangle in lane `lane` of packet `packet` at ray parameter `t`,
+    /// from the watertight test's unnormalised barycentrics (u, v, w) and determinant
+    /// `det` (the same values as [`Bvh::hit_dense`] for that triangle).
     #[inline]
-    fn hit(&self, tri: usize, t: f32, u: f32, v: f32, w: f32, det: f32) -> Hit {
+    fn hit(&self, packet: usize, lane: usize, t: f32, u: f32, v: f32, w: f32, det: f32) -> Hit {
+        let inv = 1.0 / det;
+        let (u, v, w) = (u * inv, v * inv, w * inv);
+        let leaf = &self.leaves[packet];
+        let [pa, pb, pc] = corners(&leaf.triangle(lane));
+        Hit {
+            t,
+            triangle: self.leaf_ids[packet][lane & 3],
+            barycentric: [u, v, w],
+            point: pa * u + pb * v + pc * w,
+            normal: leaf.normal(lane),
+        }
+    }
+
+    /// The hit on leaf-order triangle `tri` (see [`Bvh::hit`]).
+    #[inline]
+    fn hit_dense(&self, tri: usize, t: f32, u: f32, v: f32, w: f32, det: f32) -> Hit {
         let inv = 1.0 / det;
         let (u, v, w) = (u * inv, v * inv, w * inv);
         let [pa, pb, pc] = corners(&self.tris[tri]);
@@ -990,6 +1041,7 @@ impl Bvh {
         let mut best: Option<Candidate> = None;
         let mut leaf = |link: u32, best_t: &mut f32| {
             let (leaf, mut lanes) = self.leaf_candidates::<KZ>(link, &r);
+            let packet = (link >> LINK_BITS) << 2;
             while lanes != 0 {
                 let k = lanes.trailing_zeros() as usize & 3;
                 lanes &= lanes - 1;
@@ -998,7 +1050,7 @@ impl Bvh {
                 {
                     *best_t = t / det;
                     best = Some(Candidate {
-                        tri: leaf.first + k as u32,
+                        tri: packet | k as u32,
                         u,
                         v,
                         w,
@@ -1051,7 +1103,7 @@ impl Bvh {
             let mut next = next;
             loop {
                 if let Some(link) = next {
-                    if link & LINK_COUNT == 0 {
+                    if link & LINK_LANES == 0 {
                         node = (link >> LINK_BITS) as usize;
                         continue 'nodes;
                     }
@@ -1066,7 +1118,8 @@ impl Bvh {
             }
         }
         let c = best?;
-        Some(self.hit(c.tri as usize, best_t, c.u, c.v, c.w, c.det))
+        let (packet, lane) = (c.tri as usize >> 2, c.tri as usize & 3);
+        Some(self.hit(packet, lane, best_t, c.u, c.v, c.w, c.det))
     }
 
     fn any_impl<const KZ: usize, const N: usize>(
@@ -1190,8 +1243,8 @@ impl Bvh {
                 if let Some((u, v, w, det, t)) =
                     watertight::<KZ>(&leaf.triangle(k), &r, t_min, t_max, Facing::Both, flip)
                 {
-                    let tri = (leaf.first + k as u32) as usize;
-                    out.push(self.hit(tri, t / det, u, v, w, det));
+                    let packet = (link >> LINK_BITS) as usize;
+                    out.push(self.hit(packet, k, t / det, u, v, w, det));
                 }
             }
         };
@@ -1257,7 +1310,7 @@ impl Bvh {
                 _ => watertight::<2>(tri, &r, t_min, t_max, Facing::Both, flip),
             };
             if let Some((u, v, w, det, t)) = hit {
-                out.push(self.hit(k, t / det, u, v, w, det));
+                out.push(self.hit_dense(k, t / det, u, v, w, det));
             }
         }
     }
@@ -1284,7 +1337,7 @@ impl Bvh {
             let (v, n) = (&leaf.v, &leaf.n);
             let h = n[0] * (p4[0] - v[0]) + n[1] * (p4[1] - v[1]) + n[2] * (p4[2] - v[2]);
             let far = (h * h).cmp_gt(r2x4).move_mask() as u32;
-            let mut lanes = ((1_u32 << (link & LINK_COUNT)) - 1) & !far;
+            let mut lanes = link & LINK_LANES & !far;
             while lanes != 0 {
                 let k = lanes.trailing_zeros() as usize & 3;
                 lanes &= lanes - 1;
@@ -1358,7 +1411,7 @@ impl Bvh {
             if key > bound {
                 continue;
             }
-            if link & LINK_COUNT != 0 {
+            if link & LINK_LANES != 0 {
                 // From the SoA leaf (the same values as `tris` and `normals`: one array
                 // touched, not three).
                 let Some(leaf) = self.leaves.get((link >> LINK_BITS) as usize) else {
@@ -1370,11 +1423,11 @@ impl Bvh {
                 let (v, nv) = (&leaf.v, &leaf.n);
                 let h = nv[0] * (p4[0] - v[0]) + nv[1] * (p4[1] - v[1]) + nv[2] * (p4[2] - v[2]);
                 let far = (h * h).cmp_gt(f32x4::splat(bound)).move_mask() as u32;
-                let mut lanes = ((1_u32 << (link & LINK_COUNT)) - 1) & !far;
+                let mut lanes = link & LINK_LANES & !far;
                 while lanes != 0 {
                     let lane = lanes.trailing_zeros() as usize & 3;
                     lanes &= lanes - 1;
-                    let k = leaf.first as usize + lane;
+                    let k = ((link >> LINK_BITS) as usize) << 2 | lane;
                     let tri = &leaf.triangle(lane);
                     let [nx, ny, nz] = leaf.n.map(|c| c.as_array_ref()[lane & 3]);
                     let n = Vec3::new(nx, ny, nz);
@@ -1407,11 +1460,12 @@ impl Bvh {
             }
         }
         let (k, q) = best?;
+        let (packet, lane) = (k as usize >> 2, k as usize & 3);
         Some(ClosestPoint {
             point: q,
-            normal: self.normals[k as usize],
+            normal: self.leaves[packet].normal(lane),
             distance: best64.sqrt() as f32,
-            triangle: self.ids[k as usize],
+            triangle: self.leaf_ids[packet][lane],
         })
     }
 }
@@ -1448,7 +1502,7 @@ impl Bvh {
                 }
             }
         }
-        best.map(|(t, k, u, v, w, det)| self.hit(k, t, u, v, w, det))
+        best.map(|(t, k, u, v, w, det)| self.hit_dense(k, t, u, v, w, det))
     }
 
     /// The least distance from `point` to any triangle, by brute force (f32, the same
