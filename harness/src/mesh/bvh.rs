@@ -22,7 +22,13 @@
 //! Binned SAH build of a binary tree (32 bins on each axis, 16 or 8 for small nodes; leaves
 //! of at most [`MAX_LEAF`] triangles; object-median splits beyond depth 48), built into
 //! 32-byte binary nodes held in 64-byte sibling pairs, then collapsed into 4-wide nodes
-//! (each takes its binary children and opens the largest interior one until it has four).
+//! (each takes its binary children and opens the largest interior one until it has four),
+//! twice: the closest-point query's tree has the binary tree's leaves (most hold two
+//! triangles; 18,926 nodes on the bunny, 13,000 of them with only leaves), and the ray and
+//! ball queries' tree takes every subtree of at most [`MAX_LEAF`] triangles as one leaf
+//! (10,556 nodes). The first keeps the closest-point query's order of visits, which decides
+//! its ties (several triangles share a nearest vertex); the others' answers do not depend
+//! on the order but exact ties in t, which the sets measured never had.
 //! A 4-wide node keeps its children's boxes in SoA order, so that one pass of four-lane
 //! SIMD arithmetic (`wide::f32x4`: SSE `minps`/`maxps` on x86_64, safe code) tests all
 //! four, and a `movemask` gives the lanes hit as bits (ANDed with the node's valid lanes);
@@ -234,8 +240,12 @@ const EMPTY_NODE4: Node4 = Node4 {
 /// The BVH. Built once from a mesh; queries take `&self` and are thread-safe.
 #[derive(Clone, Debug)]
 pub struct Bvh {
-    /// 4-wide nodes; the root is node 0.
+    /// 4-wide nodes of the closest-point query (the binary tree's leaves); the root is
+    /// node 0.
     nodes: Vec<Node4>,
+    /// 4-wide nodes of the ray and ball queries, whose leaves are the binary tree's
+    /// subtrees of at most [`MAX_LEAF`] triangles.
+    ray_nodes: Vec<Node4>,
     /// The leaf packets, with their triangles in SoA order.
     leaves: Vec<Leaf>,
     /// Mesh index of each packet lane's triangle.
@@ -694,18 +704,47 @@ impl Builder<'_> {
     }
 }
 
+/// The triangle range (first, count) under each sibling pair of the binary tree (the
+/// subtree of the node whose `first` names the pair): children are pushed after their
+/// parents, so one sweep from the end sees every pair's children first.
+fn subtree_ranges(pairs: &[Pair]) -> Vec<(u32, u32)> {
+    let mut ranges = vec![(0, 0); pairs.len()];
+    for p in (0..pairs.len()).rev() {
+        let [a, b] = pairs[p].0.map(|n| {
+            if n.count > 0 {
+                (n.first, n.count)
+            } else {
+                ranges.get(n.first as usize).copied().unwrap_or((0, 0))
+            }
+        });
+        ranges[p] = (a.0.min(b.0), a.1 + b.1);
+    }
+    ranges
+}
+
 /// Collapses the binary tree into 4-wide nodes: each node takes its binary children and
-/// repeatedly opens the interior one of largest surface area until it has four.
-fn collapse(pairs: &[Pair]) -> Vec<Node4> {
+/// repeatedly opens the interior one of largest surface area until it has four. With
+/// `fat`, the subtree ranges of [`subtree_ranges`], a subtree of at most [`MAX_LEAF`]
+/// triangles is one leaf (its triangles in leaf order): the ray and ball queries' tree.
+/// Leaf lanes are linked `first << LINK_BITS | count`, for [`leaves`] to pack.
+fn collapse(pairs: &[Pair], fat: Option<&[(u32, u32)]>) -> Vec<Node4> {
     let mut nodes = vec![EMPTY_NODE4];
     let root = pairs[0].0[0];
     if root.count == 0 && root.first == 0 {
         return nodes; // empty tree
     }
     let children = |n: &Node| pairs[n.first as usize].0;
+    // The leaf range of a lane, if it is a leaf.
+    let leaf = |n: &Node| {
+        if n.count > 0 {
+            return Some((n.first, n.count));
+        }
+        let range = fat?[n.first as usize];
+        (range.1 as usize <= MAX_LEAF).then_some(range)
+    };
     let mut todo = vec![(root, 0_usize)];
     while let Some((bin, at)) = todo.pop() {
-        let mut lanes: Vec<Node> = if bin.count > 0 {
+        let mut lanes: Vec<Node> = if leaf(&bin).is_some() {
             vec![bin]
         } else {
             children(&bin).to_vec()
@@ -714,7 +753,7 @@ fn collapse(pairs: &[Pair]) -> Vec<Node4> {
             let open = lanes
                 .iter()
                 .enumerate()
-                .filter(|(_, l)| l.count == 0)
+                .filter(|(_, l)| leaf(l).is_none())
                 .max_by(|(_, a), (_, b)| a.aabb().area().total_cmp(&b.aabb().area()))
                 .map(|(i, _)| i);
             let Some(i) = open else { break };
@@ -729,9 +768,9 @@ fn collapse(pairs: &[Pair]) -> Vec<Node4> {
                 bx[3 + a][i] = l.max[a];
             }
             node.valid |= 1 << i;
-            if l.count > 0 {
+            if let Some((first, count)) = leaf(l) {
                 node.leaves |= 1 << i;
-                node.link[i] = l.first << LINK_BITS | l.count; // packed by `leaves`
+                node.link[i] = first << LINK_BITS | count;
             } else {
                 node.link[i] = (nodes.len() as u32) << LINK_BITS;
                 todo.push((*l, nodes.len()));
@@ -746,6 +785,22 @@ fn collapse(pairs: &[Pair]) -> Vec<Node4> {
     nodes
 }
 
+/// Relinks the leaf lanes of `nodes` (`first << LINK_BITS | count`) to the packet lanes
+/// that hold those triangles (`at[t]`: packet × 4 + lane of leaf-order triangle t; a
+/// leaf's triangles sit in consecutive lanes of one packet).
+fn relink(nodes: &mut [Node4], at: &[u32]) {
+    for node in nodes {
+        for i in 0..4 {
+            if node.leaves & (1 << i) != 0 {
+                let link = node.link[i];
+                let (first, count) = (link >> LINK_BITS, link & LINK_LANES);
+                let a = at[first as usize];
+                node.link[i] = (a >> 2) << LINK_BITS | ((1 << count) - 1) << (a & 3);
+            }
+        }
+    }
+}
+
 /// Packs the leaves of the nodes into [`Leaf`] packets (in node order; the leaves of one
 /// node first fit, in lane order, into the packets opened for that node) and relinks each
 /// leaf lane by its packet and lanes. The order of the triangles within a leaf is kept.
@@ -754,9 +809,10 @@ fn leaves(
     tris: &[[f32; 9]],
     normals: &[Vec3],
     ids: &[u32],
-) -> (Vec<Leaf>, Vec<[u32; 4]>) {
+) -> (Vec<Leaf>, Vec<[u32; 4]>, Vec<u32>) {
     let mut leaves = Vec::new();
     let mut leaf_ids = Vec::new();
+    let mut at = vec![0; tris.len()];
     for node in nodes {
         // The packets opened for this node: (index, lanes used).
         let mut open: Vec<(usize, u32)> = Vec::with_capacity(4);
@@ -791,13 +847,14 @@ fn leaves(
                     n[c][lane] = normals[t][c];
                 }
                 leaf_ids[p][lane] = ids[t];
+                at[t] = (p as u32) << 2 | lane as u32;
             }
             leaf.v = v.map(f32x4::new);
             leaf.n = n.map(f32x4::new);
             node.link[i] = (p as u32) << LINK_BITS | ((1 << count) - 1) << used;
         }
     }
-    (leaves, leaf_ids)
+    (leaves, leaf_ids, at)
 }
 
 fn bin_of(x: f32, lo: f32, scale: f32, bins: usize) -> usize {
@@ -875,10 +932,14 @@ impl Bvh {
         } else {
             Aabb::EMPTY
         };
-        let mut nodes = collapse(&builder.pairs);
-        let (leaves, leaf_ids) = leaves(&mut nodes, &tris, &normals, &builder.indices);
+        let ranges = subtree_ranges(&builder.pairs);
+        let mut ray_nodes = collapse(&builder.pairs, Some(&ranges));
+        let (leaves, leaf_ids, at) = leaves(&mut ray_nodes, &tris, &normals, &builder.indices);
+        let mut nodes = collapse(&builder.pairs, None);
+        relink(&mut nodes, &at);
         Self {
             nodes,
+            ray_nodes,
             leaves,
             leaf_ids,
             tris,
@@ -1067,7 +1128,7 @@ impl Bvh {
         let mut sp = 0;
         let mut node = 0_usize;
         'nodes: loop {
-            let n = &self.nodes[node];
+            let n = &self.ray_nodes[node];
             let (near, mask) = r.slab4(n, t_min4, f32x4::splat(best_t));
             let rest = mask & mask.wrapping_sub(1);
             let next = if rest == 0 {
@@ -1155,7 +1216,7 @@ impl Bvh {
         let mut sp = 0;
         let mut node = 0_usize;
         loop {
-            let n = &self.nodes[node];
+            let n = &self.ray_nodes[node];
             let (_, mask) = r.slab4(n, t_min4, t_max4);
             let mut leaves = mask & n.leaves;
             while leaves != 0 {
@@ -1252,7 +1313,7 @@ impl Bvh {
         let mut sp = 0;
         let mut node = 0_usize;
         loop {
-            let n = &self.nodes[node];
+            let n = &self.ray_nodes[node];
             let (_, mask) = r.slab4(n, t_min4, t_max4);
             let mut leaves = mask & n.leaves;
             while leaves != 0 {
@@ -1355,7 +1416,7 @@ impl Bvh {
         let mut sp = 0;
         let mut node = 0_usize;
         loop {
-            let n = &self.nodes[node];
+            let n = &self.ray_nodes[node];
             let (_, mask) = distance4(n, &p4, r2);
             let mut leaves = mask & n.leaves;
             while leaves != 0 {
