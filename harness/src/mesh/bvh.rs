@@ -25,8 +25,9 @@
 //! (each takes its binary children and opens the largest interior one until it has four),
 //! twice: the closest-point query's tree has the binary tree's leaves (most hold two
 //! triangles; 18,926 nodes on the bunny, 13,000 of them with only leaves), and the ray and
-//! ball queries' tree takes every subtree of at most [`MAX_LEAF`] triangles as one leaf
-//! (10,556 nodes). The first keeps the closest-point query's order of visits, which decides
+//! ball queries' tree may take any subtree of at most [`MAX_LEAF`] triangles as one leaf
+//! and is collapsed by surface area instead ([`collapse_sah`]: 8,566 nodes, 76 % of them
+//! full, against 10,556 for the greedy collapse with such leaves). The first keeps the closest-point query's order of visits, which decides
 //! its ties (several triangles share a nearest vertex); the others' answers do not depend
 //! on the order but exact ties in t, which the sets measured never had.
 //! A 4-wide node keeps its children's boxes in SoA order, so that one pass of four-lane
@@ -723,25 +724,16 @@ fn subtree_ranges(pairs: &[Pair]) -> Vec<(u32, u32)> {
 }
 
 /// Collapses the binary tree into 4-wide nodes: each node takes its binary children and
-/// repeatedly opens the interior one of largest surface area until it has four. With
-/// `fat`, the subtree ranges of [`subtree_ranges`], a subtree of at most [`MAX_LEAF`]
-/// triangles is one leaf (its triangles in leaf order): the ray and ball queries' tree.
-/// Leaf lanes are linked `first << LINK_BITS | count`, for [`leaves`] to pack.
-fn collapse(pairs: &[Pair], fat: Option<&[(u32, u32)]>) -> Vec<Node4> {
+/// repeatedly opens the interior one of largest surface area until it has four (the
+/// closest-point query's tree). Leaf lanes are linked `first << LINK_BITS | count`.
+fn collapse(pairs: &[Pair]) -> Vec<Node4> {
     let mut nodes = vec![EMPTY_NODE4];
     let root = pairs[0].0[0];
     if root.count == 0 && root.first == 0 {
         return nodes; // empty tree
     }
     let children = |n: &Node| pairs[n.first as usize].0;
-    // The leaf range of a lane, if it is a leaf.
-    let leaf = |n: &Node| {
-        if n.count > 0 {
-            return Some((n.first, n.count));
-        }
-        let range = fat?[n.first as usize];
-        (range.1 as usize <= MAX_LEAF).then_some(range)
-    };
+    let leaf = |n: &Node| (n.count > 0).then_some((n.first, n.count));
     let mut todo = vec![(root, 0_usize)];
     while let Some((bin, at)) = todo.pop() {
         let mut lanes: Vec<Node> = if leaf(&bin).is_some() {
@@ -781,6 +773,125 @@ fn collapse(pairs: &[Pair], fat: Option<&[(u32, u32)]>) -> Vec<Node4> {
             node.min_x, node.min_y, node.min_z, node.max_x, node.max_y, node.max_z,
         ] = bx.map(f32x4::new);
         nodes[at] = node;
+    }
+    nodes
+}
+
+/// Relative cost of a 4-wide node test and of a leaf packet test in [`collapse_sah`].
+/// (The tree barely depends on their ratio: 0.5 to 3 changed the instructions per ray by
+/// at most 0.1 %.)
+const COST_NODE: f32 = 1.0;
+const COST_LEAF: f32 = 1.0;
+
+/// Collapses the binary tree into the ray and ball queries' 4-wide tree by surface area
+/// (the dynamic programme of Ylitie, Karras and Laine, HPG 2017, for four lanes): for each
+/// binary node and k ≤ 4, the least SAH cost of covering its subtree with at most k lanes,
+/// each either a leaf (a subtree of at most [`MAX_LEAF`] triangles) or a new 4-wide node;
+/// then the tree of the choices. Lanes keep the binary tree's left-to-right order. Leaf
+/// lanes are linked `first << LINK_BITS | count`, for [`leaves`] to pack.
+fn collapse_sah(pairs: &[Pair], ranges: &[(u32, u32)]) -> Vec<Node4> {
+    let mut nodes = vec![EMPTY_NODE4];
+    let root = pairs[0].0[0];
+    if root.count == 0 && root.first == 0 {
+        return nodes; // empty tree
+    }
+    let node = |id: usize| &pairs[id / 2].0[id % 2];
+    let range = |n: &Node| {
+        if n.count > 0 {
+            (n.first, n.count)
+        } else {
+            ranges[n.first as usize]
+        }
+    };
+    // cost[id][k]: the least cost of the subtree of binary node id = 2·pair + slot in at
+    // most k lanes (k = 1..=4); how[id][k]: 0 for one lane (`leaf[id]` says which kind),
+    // else k1, the lanes given to the left child (k − k1 to the right).
+    let n = 2 * pairs.len();
+    let mut cost = vec![[f32::INFINITY; 5]; n];
+    let mut how = vec![[0_u8; 5]; n];
+    let mut leaf = vec![false; n];
+    // The best split of k lanes between the children of pair c.
+    let split = |cost: &[[f32; 5]], c: usize, k: usize| {
+        (1..k)
+            .map(|k1| (cost[2 * c][k1] + cost[2 * c + 1][k - k1], k1))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .unwrap_or((f32::INFINITY, 0))
+    };
+    for id in (0..n).rev() {
+        let b = node(id);
+        let area = b.aabb().area();
+        let area = if area.is_finite() { area } else { f32::MAX };
+        let as_leaf = if range(b).1 as usize <= MAX_LEAF {
+            area * COST_LEAF
+        } else {
+            f32::INFINITY
+        };
+        if b.count > 0 || b.first == 0 {
+            // A binary leaf (or an unused slot: never reached).
+            cost[id] = [as_leaf; 5];
+            leaf[id] = true;
+            continue;
+        }
+        let c = b.first as usize;
+        let as_node = area * COST_NODE + split(&cost, c, 4).0;
+        leaf[id] = as_leaf <= as_node;
+        let one = as_leaf.min(as_node);
+        cost[id][1] = one;
+        for k in 2..=4 {
+            let (open, k1) = split(&cost, c, k);
+            if open < one {
+                cost[id][k] = open;
+                how[id][k] = k1 as u8;
+            } else {
+                cost[id][k] = one;
+            }
+        }
+    }
+    // The lanes that cover binary node id with at most k lanes.
+    fn lanes(id: usize, k: usize, how: &[[u8; 5]], pairs: &[Pair], out: &mut Vec<usize>) {
+        let k1 = how[id][k] as usize;
+        if k1 == 0 {
+            out.push(id);
+        } else {
+            let c = pairs[id / 2].0[id % 2].first as usize;
+            lanes(2 * c, k1, how, pairs, out);
+            lanes(2 * c + 1, k - k1, how, pairs, out);
+        }
+    }
+    let mut todo = vec![(0_usize, 0_usize)];
+    while let Some((id, at)) = todo.pop() {
+        let mut ids = Vec::with_capacity(4);
+        if leaf[id] {
+            ids.push(id); // the root alone is a leaf
+        } else {
+            let c = node(id).first as usize;
+            let k1 = split(&cost, c, 4).1;
+            lanes(2 * c, k1, &how, pairs, &mut ids);
+            lanes(2 * c + 1, 4 - k1, &how, pairs, &mut ids);
+        }
+        let mut bx = [[f32::INFINITY; 4]; 6];
+        let mut out = EMPTY_NODE4;
+        for (i, &l) in ids.iter().enumerate() {
+            let b = node(l);
+            for a in 0..3 {
+                bx[a][i] = b.min[a];
+                bx[3 + a][i] = b.max[a];
+            }
+            out.valid |= 1 << i;
+            if leaf[l] {
+                let (first, count) = range(b);
+                out.leaves |= 1 << i;
+                out.link[i] = first << LINK_BITS | count;
+            } else {
+                out.link[i] = (nodes.len() as u32) << LINK_BITS;
+                todo.push((l, nodes.len()));
+                nodes.push(EMPTY_NODE4);
+            }
+        }
+        [
+            out.min_x, out.min_y, out.min_z, out.max_x, out.max_y, out.max_z,
+        ] = bx.map(f32x4::new);
+        nodes[at] = out;
     }
     nodes
 }
@@ -933,9 +1044,9 @@ impl Bvh {
             Aabb::EMPTY
         };
         let ranges = subtree_ranges(&builder.pairs);
-        let mut ray_nodes = collapse(&builder.pairs, Some(&ranges));
+        let mut ray_nodes = collapse_sah(&builder.pairs, &ranges);
         let (leaves, leaf_ids, at) = leaves(&mut ray_nodes, &tris, &normals, &builder.indices);
-        let mut nodes = collapse(&builder.pairs, None);
+        let mut nodes = collapse(&builder.pairs);
         relink(&mut nodes, &at);
         Self {
             nodes,
@@ -1049,11 +1160,12 @@ impl Bvh {
         (leaf, link & LINK_LANES & !rejected)
     }
 
-    /// The hit on the triangle in lane `lane` of packet `packet` at ray parameter `t`,
+    /// The hit on the triangle in lane `slot & 3` of packet `slot >> 2` at ray parameter `t`,
     /// from the watertight test's unnormalised barycentrics (u, v, w) and determinant
     /// `det` (the same values as [`Bvh::hit_dense`] for that triangle).
     #[inline]
-    fn hit(&self, packet: usize, lane: usize, t: f32, u: f32, v: f32, w: f32, det: f32) -> Hit {
+    fn hit(&self, slot: usize, t: f32, u: f32, v: f32, w: f32, det: f32) -> Hit {
+        let (packet, lane) = (slot >> 2, slot & 3);
         let inv = 1.0 / det;
         let (u, v, w) = (u * inv, v * inv, w * inv);
         let leaf = &self.leaves[packet];
@@ -1179,8 +1291,7 @@ impl Bvh {
             }
         }
         let c = best?;
-        let (packet, lane) = (c.tri as usize >> 2, c.tri as usize & 3);
-        Some(self.hit(packet, lane, best_t, c.u, c.v, c.w, c.det))
+        Some(self.hit(c.tri as usize, best_t, c.u, c.v, c.w, c.det))
     }
 
     fn any_impl<const KZ: usize, const N: usize>(
@@ -1304,8 +1415,8 @@ impl Bvh {
                 if let Some((u, v, w, det, t)) =
                     watertight::<KZ>(&leaf.triangle(k), &r, t_min, t_max, Facing::Both, flip)
                 {
-                    let packet = (link >> LINK_BITS) as usize;
-                    out.push(self.hit(packet, k, t / det, u, v, w, det));
+                    let slot = ((link >> LINK_BITS) << 2) as usize | k;
+                    out.push(self.hit(slot, t / det, u, v, w, det));
                 }
             }
         };
