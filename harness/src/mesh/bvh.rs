@@ -52,7 +52,10 @@
 //! keep node indices only, test the leaves a node reaches at once and descend into its
 //! first inner child (no order: a miss or a free ball visits every node in reach anyway;
 //! nearest-first made incoherent any-hit rays 14 % dearer), which made the ball query
-//! about 1.7× faster than with ordered entries. The slab test is Ize's robust one (the far
+//! about 1.7× faster than with ordered entries. The ball query then goes without the
+//! branches of the push: it writes all four links to the stack, advances past the inner
+//! lanes within reach and pops the next node (14 % more instructions, but half the
+//! mispredicted branches of callgrind's model and about 5 % faster). The slab test is Ize's robust one (the far
 //! distance grown by 2γ₃). Leaf and node indices share a `u32` with the leaf size, so a
 //! mesh may have at most 2^28 triangles.
 //!
@@ -1496,6 +1499,10 @@ impl Bvh {
         if self.tris.is_empty() || radius.is_nan() || radius < 0.0 || !point.is_finite() {
             return false;
         }
+        self.ball_impl::<SHORT_STACK>(point, radius)
+    }
+
+    fn ball_impl<const N: usize>(&self, point: Vec3, radius: f32) -> bool {
         let r2 = (radius * radius).min(f32::MAX);
         let p = point.to_array();
         let p4 = p.map(f32x4::splat);
@@ -1522,8 +1529,9 @@ impl Bvh {
         };
         // Node indices only: leaves within reach are tested as soon as they are seen, and
         // the order of the nodes does not matter for a free ball (the common answer), which
-        // must visit every node within reach anyway.
-        let mut stack = [0_u32; STACK];
+        // must visit every node within reach anyway; so every lane is written to the stack
+        // and the stack pointer advanced past the inner ones within reach, without a branch.
+        let mut stack = [0_u32; N];
         let mut sp = 0;
         let mut node = 0_usize;
         loop {
@@ -1537,26 +1545,23 @@ impl Bvh {
                     return true;
                 }
             }
-            let mut inner = mask & !n.leaves;
-            if inner == 0 {
-                if sp == 0 {
-                    return false;
-                }
-                sp -= 1;
-                node = stack[sp] as usize;
-                continue;
+            if sp + 4 > N {
+                return if N < STACK {
+                    self.ball_impl::<STACK>(point, radius)
+                } else {
+                    f64::from(self.distance_brute_force(point)) <= f64::from(radius)
+                };
             }
-            if sp + 3 > STACK {
-                return f64::from(self.distance_brute_force(point)) <= f64::from(radius);
-            }
-            node = (n.link[inner.trailing_zeros() as usize & 3] >> LINK_BITS) as usize;
-            inner &= inner - 1;
-            while inner != 0 {
-                let i = inner.trailing_zeros() as usize & 3;
-                inner &= inner - 1;
+            let inner = mask & !n.leaves;
+            for i in 0..4 {
                 stack[sp] = n.link[i] >> LINK_BITS;
-                sp += 1;
+                sp += (inner >> i) as usize & 1;
             }
+            if sp == 0 {
+                return false;
+            }
+            sp -= 1;
+            node = stack[sp] as usize;
         }
     }
 
