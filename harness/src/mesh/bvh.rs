@@ -216,13 +216,14 @@ impl Leaf {
     /// The corners of lane `k` (as in `Bvh::tris`).
     #[inline(always)]
     fn triangle(&self, k: usize) -> [f32; 9] {
-        self.v.map(|c| c.as_array_ref()[k & 3])
+        // In place (`map` would copy the vectors out and back through the stack).
+        std::array::from_fn(|c| self.v[c].as_array_ref()[k & 3])
     }
 
     /// The unit normal of lane `k` (as in `Bvh::normals`).
     #[inline(always)]
     fn normal(&self, k: usize) -> Vec3 {
-        let [x, y, z] = self.n.map(|c| c.as_array_ref()[k & 3]);
+        let [x, y, z] = std::array::from_fn(|c| self.n[c].as_array_ref()[k & 3]);
         Vec3::new(x, y, z)
     }
 }
@@ -1606,8 +1607,7 @@ impl Bvh {
                     lanes &= lanes - 1;
                     let k = ((link >> LINK_BITS) as usize) << 2 | lane;
                     let tri = &leaf.triangle(lane);
-                    let [nx, ny, nz] = leaf.n.map(|c| c.as_array_ref()[lane & 3]);
-                    let n = Vec3::new(nx, ny, nz);
+                    let n = leaf.normal(lane);
                     let h = n.x * (p[0] - tri[0]) + n.y * (p[1] - tri[1]) + n.z * (p[2] - tri[2]);
                     if h * h > bound {
                         continue;
