@@ -22,17 +22,28 @@
 //! Binned SAH build of a binary tree (32 bins on each axis, 16 or 8 for small nodes; leaves
 //! of at most [`MAX_LEAF`] triangles; object-median splits beyond depth 48), built into
 //! 32-byte binary nodes held in 64-byte sibling pairs, then collapsed into 4-wide nodes
-//! (each takes its binary children and opens the largest interior one until it has four).
+//! (each takes its binary children and opens the largest interior one until it has four),
+//! twice: the closest-point query's tree has the binary tree's leaves (most hold two
+//! triangles; 18,926 nodes on the bunny, 13,000 of them with only leaves), and the ray and
+//! ball queries' tree may take any subtree of at most [`MAX_LEAF`] triangles as one leaf
+//! and is collapsed by surface area instead ([`collapse_sah`]: 8,566 nodes, 76 % of them
+//! full, against 10,556 for the greedy collapse with such leaves). The first keeps the closest-point query's order of visits, which decides
+//! its ties (several triangles share a nearest vertex); the others' answers do not depend
+//! on the order but exact ties in t, which the sets measured never had.
 //! A 4-wide node keeps its children's boxes in SoA order, so that one pass of four-lane
 //! SIMD arithmetic (`wide::f32x4`: SSE `minps`/`maxps` on x86_64, safe code) tests all
 //! four, and a `movemask` gives the lanes hit as bits (ANDed with the node's valid lanes);
 //! 128 bytes, two cache lines. Against the binary tree this made the incoherent
 //! closest-hit rays about 1.5× and the camera and short rays about 1.6× faster on the
 //! 69,666-triangle bunny. Triangles are copied in leaf order (nine floats each), with their
-//! unit normals and original indices alongside, and each leaf also keeps its (up to four)
-//! triangles' corners in SoA order: the ray queries run the watertight test's edge
-//! functions on all four at once and the full scalar test only on the lanes that survive
-//! (the same f32 operations, so the same answers). Traversal is ordered: the nearest child
+//! unit normals and original indices alongside (for the brute-force references), and the
+//! queries read them from leaf packets: four lanes of corners and normals in SoA order (192
+//! bytes, 64-byte aligned), into which the leaves of each node are packed first fit (most
+//! leaves hold two triangles, so one packet a leaf was 2.7× the memory: packing made the
+//! incoherent closest-hit rays about 1.35× faster in wall clock at the same instruction
+//! count). The ray queries run the watertight test's edge functions on all four lanes at
+//! once and the full scalar test only on the lanes of the leaf that survive (the same f32
+//! operations, so the same answers). Traversal is ordered: the nearest child
 //! hit is visited next without touching the stack, the others are pushed by decreasing
 //! entry distance (8-byte entries), and popped entries beyond the current best are skipped.
 //! Stacks are fixed arrays of 24 entries; a query that would overflow one starts again with
@@ -41,9 +52,12 @@
 //! keep node indices only, test the leaves a node reaches at once and descend into its
 //! first inner child (no order: a miss or a free ball visits every node in reach anyway;
 //! nearest-first made incoherent any-hit rays 14 % dearer), which made the ball query
-//! about 1.7× faster than with ordered entries. The slab test is Ize's robust one (the far
+//! about 1.7× faster than with ordered entries. The ball query then goes without the
+//! branches of the push: it writes all four links to the stack, advances past the inner
+//! lanes within reach and pops the next node (14 % more instructions, but half the
+//! mispredicted branches of callgrind's model and about 5 % faster). The slab test is Ize's robust one (the far
 //! distance grown by 2γ₃). Leaf and node indices share a `u32` with the leaf size, so a
-//! mesh may have at most 2^29 triangles.
+//! mesh may have at most 2^28 triangles.
 //!
 //! ## Exits, self-intersection and t = 0
 //! The kernel's [`Surface::intersect`] asks for the first point where a segment from inside
@@ -171,37 +185,46 @@ struct Node4 {
     leaves: u32,
 }
 
-/// A child link: `index << LINK_BITS | count`, where `count == 0` names the node `index`
-/// and `count > 0` the leaf `index`, of `count` triangles (at most [`MAX_LEAF`] <
-/// 2^`LINK_BITS`).
-const LINK_BITS: u32 = 3;
-const LINK_COUNT: u32 = (1 << LINK_BITS) - 1;
+/// A child link: `index << LINK_BITS | lanes`, where `lanes == 0` names the node `index`
+/// and `lanes > 0` the triangles of leaf packet `index` in those lanes (a contiguous
+/// run; during the build, before packing, `lanes` holds the leaf's triangle count and
+/// `index` its first triangle in leaf order).
+const LINK_BITS: u32 = 4;
+const LINK_LANES: u32 = (1 << LINK_BITS) - 1;
 /// Largest node or triangle index a link can hold.
 const MAX_LINK_INDEX: usize = (u32::MAX >> LINK_BITS) as usize;
 
-/// A leaf: its triangles `first..first + count` (leaf order), their corners also in SoA
-/// order (a.x, a.y, a.z, b.x, …, c.z; lane k is triangle `first + k`, unused lanes
-/// repeat the last one and are masked out), so that one pass of four-lane arithmetic runs the edge
-/// tests of the watertight test on all of them.
+/// A leaf packet: the triangles of up to four leaves (siblings in one node where they
+/// fit), one triangle a lane, their corners in SoA order (a.x, a.y, a.z, b.x, …, c.z;
+/// unused lanes are zero and masked out), so that one pass of four-lane arithmetic runs
+/// the edge tests of the watertight test on all of them; a leaf is a run of lanes. 192
+/// bytes, three cache lines.
 #[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
 struct Leaf {
     v: [f32x4; 9],
-    /// The unit normals, in SoA order (for the ball query's plane-distance filter).
+    /// The unit normals, in SoA order (the plane-distance filters, and the hit's normal).
     n: [f32x4; 3],
-    first: u32,
 }
 
 const EMPTY_LEAF: Leaf = Leaf {
     v: [f32x4::new([0.0; 4]); 9],
     n: [f32x4::new([0.0; 4]); 3],
-    first: 0,
 };
 
 impl Leaf {
     /// The corners of lane `k` (as in `Bvh::tris`).
     #[inline(always)]
     fn triangle(&self, k: usize) -> [f32; 9] {
-        self.v.map(|c| c.as_array_ref()[k & 3])
+        // In place (`map` would copy the vectors out and back through the stack).
+        std::array::from_fn(|c| self.v[c].as_array_ref()[k & 3])
+    }
+
+    /// The unit normal of lane `k` (as in `Bvh::normals`).
+    #[inline(always)]
+    fn normal(&self, k: usize) -> Vec3 {
+        let [x, y, z] = std::array::from_fn(|c| self.n[c].as_array_ref()[k & 3]);
+        Vec3::new(x, y, z)
     }
 }
 
@@ -222,10 +245,16 @@ const EMPTY_NODE4: Node4 = Node4 {
 /// The BVH. Built once from a mesh; queries take `&self` and are thread-safe.
 #[derive(Clone, Debug)]
 pub struct Bvh {
-    /// 4-wide nodes; the root is node 0.
+    /// 4-wide nodes of the closest-point query (the binary tree's leaves); the root is
+    /// node 0.
     nodes: Vec<Node4>,
-    /// The leaves, with their triangles in SoA order.
+    /// 4-wide nodes of the ray and ball queries, whose leaves are the binary tree's
+    /// subtrees of at most [`MAX_LEAF`] triangles.
+    ray_nodes: Vec<Node4>,
+    /// The leaf packets, with their triangles in SoA order.
     leaves: Vec<Leaf>,
+    /// Mesh index of each packet lane's triangle.
+    leaf_ids: Vec<[u32; 4]>,
     /// Triangle corners in leaf order: a.xyz, b.xyz, c.xyz.
     tris: Vec<[f32; 9]>,
     /// Unit outward normals in leaf order.
@@ -680,8 +709,27 @@ impl Builder<'_> {
     }
 }
 
+/// The triangle range (first, count) under each sibling pair of the binary tree (the
+/// subtree of the node whose `first` names the pair): children are pushed after their
+/// parents, so one sweep from the end sees every pair's children first.
+fn subtree_ranges(pairs: &[Pair]) -> Vec<(u32, u32)> {
+    let mut ranges = vec![(0, 0); pairs.len()];
+    for p in (0..pairs.len()).rev() {
+        let [a, b] = pairs[p].0.map(|n| {
+            if n.count > 0 {
+                (n.first, n.count)
+            } else {
+                ranges.get(n.first as usize).copied().unwrap_or((0, 0))
+            }
+        });
+        ranges[p] = (a.0.min(b.0), a.1 + b.1);
+    }
+    ranges
+}
+
 /// Collapses the binary tree into 4-wide nodes: each node takes its binary children and
-/// repeatedly opens the interior one of largest surface area until it has four.
+/// repeatedly opens the interior one of largest surface area until it has four (the
+/// closest-point query's tree). Leaf lanes are linked `first << LINK_BITS | count`.
 fn collapse(pairs: &[Pair]) -> Vec<Node4> {
     let mut nodes = vec![EMPTY_NODE4];
     let root = pairs[0].0[0];
@@ -689,9 +737,10 @@ fn collapse(pairs: &[Pair]) -> Vec<Node4> {
         return nodes; // empty tree
     }
     let children = |n: &Node| pairs[n.first as usize].0;
+    let leaf = |n: &Node| (n.count > 0).then_some((n.first, n.count));
     let mut todo = vec![(root, 0_usize)];
     while let Some((bin, at)) = todo.pop() {
-        let mut lanes: Vec<Node> = if bin.count > 0 {
+        let mut lanes: Vec<Node> = if leaf(&bin).is_some() {
             vec![bin]
         } else {
             children(&bin).to_vec()
@@ -700,7 +749,7 @@ fn collapse(pairs: &[Pair]) -> Vec<Node4> {
             let open = lanes
                 .iter()
                 .enumerate()
-                .filter(|(_, l)| l.count == 0)
+                .filter(|(_, l)| leaf(l).is_none())
                 .max_by(|(_, a), (_, b)| a.aabb().area().total_cmp(&b.aabb().area()))
                 .map(|(i, _)| i);
             let Some(i) = open else { break };
@@ -715,9 +764,9 @@ fn collapse(pairs: &[Pair]) -> Vec<Node4> {
                 bx[3 + a][i] = l.max[a];
             }
             node.valid |= 1 << i;
-            if l.count > 0 {
+            if let Some((first, count)) = leaf(l) {
                 node.leaves |= 1 << i;
-                node.link[i] = l.first << LINK_BITS | l.count;
+                node.link[i] = first << LINK_BITS | count;
             } else {
                 node.link[i] = (nodes.len() as u32) << LINK_BITS;
                 todo.push((*l, nodes.len()));
@@ -732,38 +781,195 @@ fn collapse(pairs: &[Pair]) -> Vec<Node4> {
     nodes
 }
 
-/// Gives each leaf lane of the nodes its [`Leaf`] (in node and lane order) and relinks it
-/// by leaf index.
-fn leaves(nodes: &mut [Node4], tris: &[[f32; 9]], normals: &[Vec3]) -> Vec<Leaf> {
-    let mut leaves = Vec::new();
+/// Relative cost of a 4-wide node test and of a leaf packet test in [`collapse_sah`].
+/// (The tree barely depends on their ratio: 0.5 to 3 changed the instructions per ray by
+/// at most 0.1 %.)
+const COST_NODE: f32 = 1.0;
+const COST_LEAF: f32 = 1.0;
+
+/// Collapses the binary tree into the ray and ball queries' 4-wide tree by surface area
+/// (the dynamic programme of Ylitie, Karras and Laine, HPG 2017, for four lanes): for each
+/// binary node and k ≤ 4, the least SAH cost of covering its subtree with at most k lanes,
+/// each either a leaf (a subtree of at most [`MAX_LEAF`] triangles) or a new 4-wide node;
+/// then the tree of the choices. Lanes keep the binary tree's left-to-right order. Leaf
+/// lanes are linked `first << LINK_BITS | count`, for [`leaves`] to pack.
+fn collapse_sah(pairs: &[Pair], ranges: &[(u32, u32)]) -> Vec<Node4> {
+    let mut nodes = vec![EMPTY_NODE4];
+    let root = pairs[0].0[0];
+    if root.count == 0 && root.first == 0 {
+        return nodes; // empty tree
+    }
+    let node = |id: usize| &pairs[id / 2].0[id % 2];
+    let range = |n: &Node| {
+        if n.count > 0 {
+            (n.first, n.count)
+        } else {
+            ranges[n.first as usize]
+        }
+    };
+    // cost[id][k]: the least cost of the subtree of binary node id = 2·pair + slot in at
+    // most k lanes (k = 1..=4); how[id][k]: 0 for one lane (`leaf[id]` says which kind),
+    // else k1, the lanes given to the left child (k − k1 to the right).
+    let n = 2 * pairs.len();
+    let mut cost = vec![[f32::INFINITY; 5]; n];
+    let mut how = vec![[0_u8; 5]; n];
+    let mut leaf = vec![false; n];
+    // The best split of k lanes between the children of pair c.
+    let split = |cost: &[[f32; 5]], c: usize, k: usize| {
+        (1..k)
+            .map(|k1| (cost[2 * c][k1] + cost[2 * c + 1][k - k1], k1))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .unwrap_or((f32::INFINITY, 0))
+    };
+    for id in (0..n).rev() {
+        let b = node(id);
+        let area = b.aabb().area();
+        let area = if area.is_finite() { area } else { f32::MAX };
+        let as_leaf = if range(b).1 as usize <= MAX_LEAF {
+            area * COST_LEAF
+        } else {
+            f32::INFINITY
+        };
+        if b.count > 0 || b.first == 0 {
+            // A binary leaf (or an unused slot: never reached).
+            cost[id] = [as_leaf; 5];
+            leaf[id] = true;
+            continue;
+        }
+        let c = b.first as usize;
+        let as_node = area * COST_NODE + split(&cost, c, 4).0;
+        leaf[id] = as_leaf <= as_node;
+        let one = as_leaf.min(as_node);
+        cost[id][1] = one;
+        for k in 2..=4 {
+            let (open, k1) = split(&cost, c, k);
+            if open < one {
+                cost[id][k] = open;
+                how[id][k] = k1 as u8;
+            } else {
+                cost[id][k] = one;
+            }
+        }
+    }
+    // The lanes that cover binary node id with at most k lanes.
+    fn lanes(id: usize, k: usize, how: &[[u8; 5]], pairs: &[Pair], out: &mut Vec<usize>) {
+        let k1 = how[id][k] as usize;
+        if k1 == 0 {
+            out.push(id);
+        } else {
+            let c = pairs[id / 2].0[id % 2].first as usize;
+            lanes(2 * c, k1, how, pairs, out);
+            lanes(2 * c + 1, k - k1, how, pairs, out);
+        }
+    }
+    let mut todo = vec![(0_usize, 0_usize)];
+    while let Some((id, at)) = todo.pop() {
+        let mut ids = Vec::with_capacity(4);
+        if leaf[id] {
+            ids.push(id); // the root alone is a leaf
+        } else {
+            let c = node(id).first as usize;
+            let k1 = split(&cost, c, 4).1;
+            lanes(2 * c, k1, &how, pairs, &mut ids);
+            lanes(2 * c + 1, 4 - k1, &how, pairs, &mut ids);
+        }
+        let mut bx = [[f32::INFINITY; 4]; 6];
+        let mut out = EMPTY_NODE4;
+        for (i, &l) in ids.iter().enumerate() {
+            let b = node(l);
+            for a in 0..3 {
+                bx[a][i] = b.min[a];
+                bx[3 + a][i] = b.max[a];
+            }
+            out.valid |= 1 << i;
+            if leaf[l] {
+                let (first, count) = range(b);
+                out.leaves |= 1 << i;
+                out.link[i] = first << LINK_BITS | count;
+            } else {
+                out.link[i] = (nodes.len() as u32) << LINK_BITS;
+                todo.push((l, nodes.len()));
+                nodes.push(EMPTY_NODE4);
+            }
+        }
+        [
+            out.min_x, out.min_y, out.min_z, out.max_x, out.max_y, out.max_z,
+        ] = bx.map(f32x4::new);
+        nodes[at] = out;
+    }
+    nodes
+}
+
+/// Relinks the leaf lanes of `nodes` (`first << LINK_BITS | count`) to the packet lanes
+/// that hold those triangles (`at[t]`: packet × 4 + lane of leaf-order triangle t; a
+/// leaf's triangles sit in consecutive lanes of one packet).
+fn relink(nodes: &mut [Node4], at: &[u32]) {
     for node in nodes {
         for i in 0..4 {
+            if node.leaves & (1 << i) != 0 {
+                let link = node.link[i];
+                let (first, count) = (link >> LINK_BITS, link & LINK_LANES);
+                let a = at[first as usize];
+                node.link[i] = (a >> 2) << LINK_BITS | ((1 << count) - 1) << (a & 3);
+            }
+        }
+    }
+}
+
+/// Packs the leaves of the nodes into [`Leaf`] packets (in node order; the leaves of one
+/// node first fit, in lane order, into the packets opened for that node) and relinks each
+/// leaf lane by its packet and lanes. The order of the triangles within a leaf is kept.
+fn leaves(
+    nodes: &mut [Node4],
+    tris: &[[f32; 9]],
+    normals: &[Vec3],
+    ids: &[u32],
+) -> (Vec<Leaf>, Vec<[u32; 4]>, Vec<u32>) {
+    let mut leaves = Vec::new();
+    let mut leaf_ids = Vec::new();
+    let mut at = vec![0; tris.len()];
+    for node in nodes {
+        // The packets opened for this node: (index, lanes used).
+        let mut open: Vec<(usize, u32)> = Vec::with_capacity(4);
+        for i in 0..4 {
             let link = node.link[i];
-            let count = link & LINK_COUNT;
+            let count = link & LINK_LANES;
             if node.valid & (1 << i) == 0 || count == 0 {
                 continue;
             }
             let first = link >> LINK_BITS;
-            let mut v = [[0.0_f32; 4]; 9];
-            let mut n = [[0.0_f32; 4]; 3];
-            for k in 0..4 {
-                let t = (first + k.min(count - 1)) as usize;
+            let slot = match open.iter_mut().find(|(_, used)| *used + count <= 4) {
+                Some(slot) => slot,
+                None => {
+                    open.push((leaves.len(), 0));
+                    leaves.push(EMPTY_LEAF);
+                    leaf_ids.push([0; 4]);
+                    open.last_mut().expect("just pushed")
+                }
+            };
+            let (p, used) = *slot;
+            slot.1 += count;
+            let leaf = &mut leaves[p];
+            let mut v = leaf.v.map(f32x4::to_array);
+            let mut n = leaf.n.map(f32x4::to_array);
+            for k in 0..count {
+                let t = (first + k) as usize;
+                let lane = (used + k) as usize;
                 for c in 0..9 {
-                    v[c][k as usize] = tris[t][c];
+                    v[c][lane] = tris[t][c];
                 }
                 for c in 0..3 {
-                    n[c][k as usize] = normals[t][c];
+                    n[c][lane] = normals[t][c];
                 }
+                leaf_ids[p][lane] = ids[t];
+                at[t] = (p as u32) << 2 | lane as u32;
             }
-            node.link[i] = (leaves.len() as u32) << LINK_BITS | count;
-            leaves.push(Leaf {
-                v: v.map(f32x4::new),
-                n: n.map(f32x4::new),
-                first,
-            });
+            leaf.v = v.map(f32x4::new);
+            leaf.n = n.map(f32x4::new);
+            node.link[i] = (p as u32) << LINK_BITS | ((1 << count) - 1) << used;
         }
     }
-    leaves
+    (leaves, leaf_ids, at)
 }
 
 fn bin_of(x: f32, lo: f32, scale: f32, bins: usize) -> usize {
@@ -804,7 +1010,7 @@ fn partition<T>(slice: &mut [T], pred: impl Fn(&T) -> bool) -> usize {
 
 impl Bvh {
     /// Builds the BVH over the mesh's triangles (any mesh: validation is the caller's
-    /// business, but indices must be in range, and there must be fewer than 2^29
+    /// business, but indices must be in range, and there must be fewer than 2^28
     /// triangles, or this panics).
     #[must_use]
     pub fn new(mesh: &Mesh) -> Self {
@@ -841,11 +1047,16 @@ impl Bvh {
         } else {
             Aabb::EMPTY
         };
+        let ranges = subtree_ranges(&builder.pairs);
+        let mut ray_nodes = collapse_sah(&builder.pairs, &ranges);
+        let (leaves, leaf_ids, at) = leaves(&mut ray_nodes, &tris, &normals, &builder.indices);
         let mut nodes = collapse(&builder.pairs);
-        let leaves = leaves(&mut nodes, &tris, &normals);
+        relink(&mut nodes, &at);
         Self {
             nodes,
+            ray_nodes,
             leaves,
+            leaf_ids,
             tris,
             normals,
             ids: builder.indices,
@@ -950,14 +1161,31 @@ impl Bvh {
         let neg = u.cmp_lt(zero) | vv.cmp_lt(zero) | w.cmp_lt(zero);
         let pos = u.cmp_gt(zero) | vv.cmp_gt(zero) | w.cmp_gt(zero);
         let rejected = (neg & pos).move_mask() as u32 & !(any_zero.move_mask() as u32);
-        let lanes = (1_u32 << (link & LINK_COUNT)) - 1;
-        (leaf, lanes & !rejected)
+        (leaf, link & LINK_LANES & !rejected)
     }
 
-    /// The hit on leaf-order triangle `tri` at ray parameter `t`, from the watertight
-    /// test's unnormalised barycentrics (u, v, w) and determinant `det`.
+    /// The hit on the triangle in lane `slot & 3` of packet `slot >> 2` at ray parameter `t`,
+    /// from the watertight test's unnormalised barycentrics (u, v, w) and determinant
+    /// `det` (the same values as [`Bvh::hit_dense`] for that triangle).
     #[inline]
-    fn hit(&self, tri: usize, t: f32, u: f32, v: f32, w: f32, det: f32) -> Hit {
+    fn hit(&self, slot: usize, t: f32, u: f32, v: f32, w: f32, det: f32) -> Hit {
+        let (packet, lane) = (slot >> 2, slot & 3);
+        let inv = 1.0 / det;
+        let (u, v, w) = (u * inv, v * inv, w * inv);
+        let leaf = &self.leaves[packet];
+        let [pa, pb, pc] = corners(&leaf.triangle(lane));
+        Hit {
+            t,
+            triangle: self.leaf_ids[packet][lane & 3],
+            barycentric: [u, v, w],
+            point: pa * u + pb * v + pc * w,
+            normal: leaf.normal(lane),
+        }
+    }
+
+    /// The hit on leaf-order triangle `tri` (see [`Bvh::hit`]).
+    #[inline]
+    fn hit_dense(&self, tri: usize, t: f32, u: f32, v: f32, w: f32, det: f32) -> Hit {
         let inv = 1.0 / det;
         let (u, v, w) = (u * inv, v * inv, w * inv);
         let [pa, pb, pc] = corners(&self.tris[tri]);
@@ -990,6 +1218,7 @@ impl Bvh {
         let mut best: Option<Candidate> = None;
         let mut leaf = |link: u32, best_t: &mut f32| {
             let (leaf, mut lanes) = self.leaf_candidates::<KZ>(link, &r);
+            let packet = (link >> LINK_BITS) << 2;
             while lanes != 0 {
                 let k = lanes.trailing_zeros() as usize & 3;
                 lanes &= lanes - 1;
@@ -998,7 +1227,7 @@ impl Bvh {
                 {
                     *best_t = t / det;
                     best = Some(Candidate {
-                        tri: leaf.first + k as u32,
+                        tri: packet | k as u32,
                         u,
                         v,
                         w,
@@ -1015,7 +1244,7 @@ impl Bvh {
         let mut sp = 0;
         let mut node = 0_usize;
         'nodes: loop {
-            let n = &self.nodes[node];
+            let n = &self.ray_nodes[node];
             let (near, mask) = r.slab4(n, t_min4, f32x4::splat(best_t));
             let rest = mask & mask.wrapping_sub(1);
             let next = if rest == 0 {
@@ -1051,7 +1280,7 @@ impl Bvh {
             let mut next = next;
             loop {
                 if let Some(link) = next {
-                    if link & LINK_COUNT == 0 {
+                    if link & LINK_LANES == 0 {
                         node = (link >> LINK_BITS) as usize;
                         continue 'nodes;
                     }
@@ -1102,7 +1331,7 @@ impl Bvh {
         let mut sp = 0;
         let mut node = 0_usize;
         loop {
-            let n = &self.nodes[node];
+            let n = &self.ray_nodes[node];
             let (_, mask) = r.slab4(n, t_min4, t_max4);
             let mut leaves = mask & n.leaves;
             while leaves != 0 {
@@ -1190,8 +1419,8 @@ impl Bvh {
                 if let Some((u, v, w, det, t)) =
                     watertight::<KZ>(&leaf.triangle(k), &r, t_min, t_max, Facing::Both, flip)
                 {
-                    let tri = (leaf.first + k as u32) as usize;
-                    out.push(self.hit(tri, t / det, u, v, w, det));
+                    let slot = ((link >> LINK_BITS) << 2) as usize | k;
+                    out.push(self.hit(slot, t / det, u, v, w, det));
                 }
             }
         };
@@ -1199,7 +1428,7 @@ impl Bvh {
         let mut sp = 0;
         let mut node = 0_usize;
         loop {
-            let n = &self.nodes[node];
+            let n = &self.ray_nodes[node];
             let (_, mask) = r.slab4(n, t_min4, t_max4);
             let mut leaves = mask & n.leaves;
             while leaves != 0 {
@@ -1257,7 +1486,7 @@ impl Bvh {
                 _ => watertight::<2>(tri, &r, t_min, t_max, Facing::Both, flip),
             };
             if let Some((u, v, w, det, t)) = hit {
-                out.push(self.hit(k, t / det, u, v, w, det));
+                out.push(self.hit_dense(k, t / det, u, v, w, det));
             }
         }
     }
@@ -1271,6 +1500,10 @@ impl Bvh {
         if self.tris.is_empty() || radius.is_nan() || radius < 0.0 || !point.is_finite() {
             return false;
         }
+        self.ball_impl::<SHORT_STACK>(point, radius)
+    }
+
+    fn ball_impl<const N: usize>(&self, point: Vec3, radius: f32) -> bool {
         let r2 = (radius * radius).min(f32::MAX);
         let p = point.to_array();
         let p4 = p.map(f32x4::splat);
@@ -1284,7 +1517,7 @@ impl Bvh {
             let (v, n) = (&leaf.v, &leaf.n);
             let h = n[0] * (p4[0] - v[0]) + n[1] * (p4[1] - v[1]) + n[2] * (p4[2] - v[2]);
             let far = (h * h).cmp_gt(r2x4).move_mask() as u32;
-            let mut lanes = ((1_u32 << (link & LINK_COUNT)) - 1) & !far;
+            let mut lanes = link & LINK_LANES & !far;
             while lanes != 0 {
                 let k = lanes.trailing_zeros() as usize & 3;
                 lanes &= lanes - 1;
@@ -1297,12 +1530,13 @@ impl Bvh {
         };
         // Node indices only: leaves within reach are tested as soon as they are seen, and
         // the order of the nodes does not matter for a free ball (the common answer), which
-        // must visit every node within reach anyway.
-        let mut stack = [0_u32; STACK];
+        // must visit every node within reach anyway; so every lane is written to the stack
+        // and the stack pointer advanced past the inner ones within reach, without a branch.
+        let mut stack = [0_u32; N];
         let mut sp = 0;
         let mut node = 0_usize;
         loop {
-            let n = &self.nodes[node];
+            let n = &self.ray_nodes[node];
             let (_, mask) = distance4(n, &p4, r2);
             let mut leaves = mask & n.leaves;
             while leaves != 0 {
@@ -1312,26 +1546,23 @@ impl Bvh {
                     return true;
                 }
             }
-            let mut inner = mask & !n.leaves;
-            if inner == 0 {
-                if sp == 0 {
-                    return false;
-                }
-                sp -= 1;
-                node = stack[sp] as usize;
-                continue;
+            if sp + 4 > N {
+                return if N < STACK {
+                    self.ball_impl::<STACK>(point, radius)
+                } else {
+                    f64::from(self.distance_brute_force(point)) <= f64::from(radius)
+                };
             }
-            if sp + 3 > STACK {
-                return f64::from(self.distance_brute_force(point)) <= f64::from(radius);
-            }
-            node = (n.link[inner.trailing_zeros() as usize & 3] >> LINK_BITS) as usize;
-            inner &= inner - 1;
-            while inner != 0 {
-                let i = inner.trailing_zeros() as usize & 3;
-                inner &= inner - 1;
+            let inner = mask & !n.leaves;
+            for i in 0..4 {
                 stack[sp] = n.link[i] >> LINK_BITS;
-                sp += 1;
+                sp += (inner >> i) as usize & 1;
             }
+            if sp == 0 {
+                return false;
+            }
+            sp -= 1;
+            node = stack[sp] as usize;
         }
     }
 
@@ -1358,7 +1589,7 @@ impl Bvh {
             if key > bound {
                 continue;
             }
-            if link & LINK_COUNT != 0 {
+            if link & LINK_LANES != 0 {
                 // From the SoA leaf (the same values as `tris` and `normals`: one array
                 // touched, not three).
                 let Some(leaf) = self.leaves.get((link >> LINK_BITS) as usize) else {
@@ -1370,14 +1601,13 @@ impl Bvh {
                 let (v, nv) = (&leaf.v, &leaf.n);
                 let h = nv[0] * (p4[0] - v[0]) + nv[1] * (p4[1] - v[1]) + nv[2] * (p4[2] - v[2]);
                 let far = (h * h).cmp_gt(f32x4::splat(bound)).move_mask() as u32;
-                let mut lanes = ((1_u32 << (link & LINK_COUNT)) - 1) & !far;
+                let mut lanes = link & LINK_LANES & !far;
                 while lanes != 0 {
                     let lane = lanes.trailing_zeros() as usize & 3;
                     lanes &= lanes - 1;
-                    let k = leaf.first as usize + lane;
+                    let k = ((link >> LINK_BITS) as usize) << 2 | lane;
                     let tri = &leaf.triangle(lane);
-                    let [nx, ny, nz] = leaf.n.map(|c| c.as_array_ref()[lane & 3]);
-                    let n = Vec3::new(nx, ny, nz);
+                    let n = leaf.normal(lane);
                     let h = n.x * (p[0] - tri[0]) + n.y * (p[1] - tri[1]) + n.z * (p[2] - tri[2]);
                     if h * h > bound {
                         continue;
@@ -1407,11 +1637,12 @@ impl Bvh {
             }
         }
         let (k, q) = best?;
+        let (packet, lane) = (k as usize >> 2, k as usize & 3);
         Some(ClosestPoint {
             point: q,
-            normal: self.normals[k as usize],
+            normal: self.leaves[packet].normal(lane),
             distance: best64.sqrt() as f32,
-            triangle: self.ids[k as usize],
+            triangle: self.leaf_ids[packet][lane],
         })
     }
 }
@@ -1448,7 +1679,7 @@ impl Bvh {
                 }
             }
         }
-        best.map(|(t, k, u, v, w, det)| self.hit(k, t, u, v, w, det))
+        best.map(|(t, k, u, v, w, det)| self.hit_dense(k, t, u, v, w, det))
     }
 
     /// The least distance from `point` to any triangle, by brute force (f32, the same
