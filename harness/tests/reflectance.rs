@@ -4,19 +4,13 @@
 //! acceptance).
 //!
 //! H is computed independently of the kernel from Chandrasekhar's closed form
-//! (`sss_harness::experiment::chandrasekhar`).
+//! (`sss_harness::experiment::chandrasekhar`, whose unit tests check H(1) against its
+//! tabulated values).
 
 mod common;
 
 use common::{f, sss_json};
-use sss_harness::experiment::chandrasekhar::chandrasekhar_h;
-
-#[test]
-fn h_function_matches_its_tabulated_values() {
-    assert!((chandrasekhar_h(0.5, 1.0) - 1.25126).abs() < 1e-5);
-    assert!((chandrasekhar_h(0.9, 1.0) - 1.85010).abs() < 1e-5);
-    assert!((chandrasekhar_h(0.99, 1.0) - 2.47279).abs() < 1e-5);
-}
+use sss_harness::experiment::chandrasekhar::half_space_reflectance;
 
 #[test]
 fn monte_carlo_total_reflectance_matches_chandrasekhar() {
@@ -35,7 +29,7 @@ fn monte_carlo_total_reflectance_matches_chandrasekhar() {
         ]);
         let m = &v["medium"];
         let albedo = f(m, "sigma_s") / (f(m, "sigma_s") + f(m, "sigma_a"));
-        let expected = 1.0 - chandrasekhar_h(albedo, 1.0) * (1.0 - albedo).sqrt();
+        let expected = half_space_reflectance(albedo);
         let (got, se) = (f(&v, "rd_total"), f(&v, "rd_total_stderr"));
         assert!(se > 0.0 && se < 0.01);
         assert!(

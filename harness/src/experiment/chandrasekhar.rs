@@ -27,9 +27,17 @@ pub fn chandrasekhar_h(albedo: f64, mu: f64) -> f64 {
     (-(mu / std::f64::consts::PI) * sum * h / 3.0).exp()
 }
 
-/// The exact total diffuse reflectance 1 − H(1)·√(1 − α) of an index-matched (η = 1),
-/// isotropically scattering (g = 0) half-space under normal incidence; `None` for other
-/// media (no closed form). α is taken from the medium's f32 coefficients.
+/// 1 − H(1)·√(1 − α): the exact total diffuse reflectance, under normal incidence, of an
+/// index-matched, isotropically scattering half-space of single-scattering albedo `albedo`
+/// in [0, 1).
+#[must_use]
+pub fn half_space_reflectance(albedo: f64) -> f64 {
+    1.0 - chandrasekhar_h(albedo, 1.0) * (1.0 - albedo).sqrt()
+}
+
+/// [`half_space_reflectance`] of `medium` if it is index-matched (η = 1) and isotropically
+/// scattering (g = 0); `None` for other media (no closed form). α is taken from the
+/// medium's f32 coefficients.
 #[must_use]
 pub fn exact_reflectance(medium: &Medium) -> Option<f64> {
     if medium.g() != 0.0 || medium.eta() != 1.0 {
@@ -37,7 +45,7 @@ pub fn exact_reflectance(medium: &Medium) -> Option<f64> {
     }
     let (s, a) = (f64::from(medium.sigma_s()), f64::from(medium.sigma_a()));
     let albedo = s / (s + a);
-    (albedo < 1.0).then(|| 1.0 - chandrasekhar_h(albedo, 1.0) * (1.0 - albedo).sqrt())
+    (albedo < 1.0).then(|| half_space_reflectance(albedo))
 }
 
 #[cfg(test)]
