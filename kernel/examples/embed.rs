@@ -2,9 +2,9 @@
 //! with a tally of twelve lines. Run with `cargo run --release -p sss-kernel --example embed`.
 
 use sss_kernel::dipole::Dipole;
-use sss_kernel::geometry::{HalfSpace, SurfacePoint};
+use sss_kernel::geometry::HalfSpace;
 use sss_kernel::hybrid::{IsotropicSource, SourcePlacement};
-use sss_kernel::walk::{photon_walk, refract_in, Method, PathStart, Tally, WalkConfig};
+use sss_kernel::walk::{photon_walk, Method, PathStart, Tally, WalkConfig};
 use sss_kernel::{rng, Medium, MediumError, Vec3};
 
 /// Diffuse reflectance: Monte Carlo exits plus the dipole's share of every switch.
@@ -26,16 +26,7 @@ impl Tally for Reflectance<'_> {
 fn main() -> Result<(), MediumError> {
     let medium = Medium::new(0.01, 0.99, 0.0, 1.0)?; // σa, σs, g, η
     let dipole = Dipole::new(&medium);
-    let entry = refract_in(Vec3::NEG_Z, Vec3::Z, medium.eta());
-    let start = PathStart {
-        entry: SurfacePoint {
-            point: Vec3::ZERO,
-            normal: Vec3::Z,
-            distance: 0.0,
-        },
-        direction: entry.direction,
-        weight: entry.transmittance,
-    };
+    let (start, _) = PathStart::pencil_beam(medium.eta());
     let config = WalkConfig::with_method(Method::Hybrid(SourcePlacement::Paper));
     let mut tally = Reflectance {
         dipole: &dipole,

@@ -16,9 +16,9 @@
 use std::time::Instant;
 
 use sss_kernel::dipole::Dipole;
-use sss_kernel::geometry::{HalfSpace, SurfacePoint};
+use sss_kernel::geometry::HalfSpace;
 use sss_kernel::hybrid::{IsotropicSource, SourcePlacement};
-use sss_kernel::walk::{photon_walk, refract_in, Method, PathStart, Tally, WalkConfig};
+use sss_kernel::walk::{photon_walk, Method, PathStart, Tally, WalkConfig};
 use sss_kernel::{rng, Medium, Vec3};
 
 /// Weight that leaves, plus w_iso at a switch; the source itself is kept for the
@@ -49,16 +49,7 @@ fn main() {
     let seed: u64 = std::env::var("SEED").map_or(1, |v| v.parse().expect("SEED"));
 
     let medium = Medium::new(1.0 / (1.0 + ratio), ratio / (1.0 + ratio), g, 1.0).expect("medium");
-    let entry = refract_in(Vec3::NEG_Z, Vec3::Z, 1.0);
-    let start = PathStart {
-        entry: SurfacePoint {
-            point: Vec3::ZERO,
-            normal: Vec3::Z,
-            distance: 0.0,
-        },
-        direction: entry.direction,
-        weight: entry.transmittance,
-    };
+    let (start, _) = PathStart::pencil_beam(1.0);
     let config = WalkConfig::with_method(if hybrid {
         Method::Hybrid(SourcePlacement::Paper)
     } else {

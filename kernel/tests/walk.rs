@@ -3,30 +3,14 @@
 
 #![allow(clippy::disallowed_methods)] // tests run on std; the libm rule binds the kernel
 
-use sss_kernel::geometry::{HalfSpace, Slab, Surface, SurfacePoint, Wedge};
+use sss_kernel::geometry::{HalfSpace, Slab, Surface, Wedge};
 use sss_kernel::hybrid::{IsotropicSource, SourcePlacement};
 use sss_kernel::rng::stream;
 use sss_kernel::walk::{
-    eye_walk, photon_walk, refract_in, Absorption, Connection, LightSample, Method, Outcome,
-    PathStart, Tally, WalkConfig,
+    eye_walk, photon_walk, Absorption, Connection, LightSample, Method, Outcome, PathStart, Tally,
+    WalkConfig,
 };
 use sss_kernel::{Medium, Rng, Vec3};
-
-fn normal_incidence(eta: f32) -> (PathStart, f32) {
-    let entry = refract_in(Vec3::NEG_Z, Vec3::Z, eta);
-    (
-        PathStart {
-            entry: SurfacePoint {
-                point: Vec3::ZERO,
-                normal: Vec3::Z,
-                distance: 0.0,
-            },
-            direction: entry.direction,
-            weight: entry.transmittance,
-        },
-        entry.specular,
-    )
-}
 
 #[derive(Default)]
 struct Exits {
@@ -70,7 +54,7 @@ fn every_walk_balances_its_energy_ledger() {
                         max_events: 200,
                         ..WalkConfig::default()
                     };
-                    let (mut start, _) = normal_incidence(eta);
+                    let (mut start, _) = PathStart::pencil_beam(eta);
                     // Enter the wedge on its top face inside the medium.
                     start.entry.point = Vec3::new(5.0, 0.0, 0.0);
                     for photon in 0..500 {
@@ -101,7 +85,7 @@ fn every_walk_balances_its_energy_ledger() {
 #[test]
 fn same_stream_gives_identical_walks() {
     let medium = Medium::new(0.01, 0.99, 0.5, 1.3).unwrap();
-    let (start, _) = normal_incidence(1.3);
+    let (start, _) = PathStart::pencil_beam(1.3);
     for method in methods() {
         let config = WalkConfig::with_method(method);
         for photon in 0..200 {
@@ -182,7 +166,7 @@ fn pure_mc_total_reflectance_matches_chandrasekhar() {
     let photons = 200_000;
     for (k, albedo) in [0.5_f32, 0.9, 0.99].into_iter().enumerate() {
         let medium = Medium::new(1.0 - albedo, albedo, 0.0, 1.0).unwrap();
-        let (start, specular) = normal_incidence(1.0);
+        let (start, specular) = PathStart::pencil_beam(1.0);
         assert_eq!(specular, 0.0);
         let config = WalkConfig::default();
         let (mut sum, mut sum2) = (0.0_f64, 0.0_f64);
@@ -252,7 +236,7 @@ fn eye_walk_radiance_matches_the_photon_walk_by_reciprocity() {
     // radiance leaving straight up under a unit overhead light equals the photon walk's
     // exit radiance near the normal, per unit incident flux.
     let medium = Medium::new(1.0 / 11.0, 10.0 / 11.0, 0.0, 1.0).unwrap();
-    let (start, _) = normal_incidence(1.0);
+    let (start, _) = PathStart::pencil_beam(1.0);
     let config = WalkConfig::default();
     let eye: Vec<f64> = (0..100_000)
         .map(|k| {
@@ -314,7 +298,7 @@ impl Tally for Switches {
 #[test]
 fn hybrid_switches_only_in_the_core_and_hands_over_w_times_reduced_albedo() {
     let medium = Medium::new(0.01, 0.99, 0.0, 1.0).unwrap();
-    let (start, _) = normal_incidence(1.0);
+    let (start, _) = PathStart::pencil_beam(1.0);
     for placement in [SourcePlacement::Paper, SourcePlacement::Nearest] {
         let config = WalkConfig::with_method(Method::Hybrid(placement));
         let mut switched = 0;
@@ -416,7 +400,7 @@ fn hybrid_eye_walk_matches_the_hybrid_photon_walk_by_reciprocity() {
     use sss_kernel::walk::PlanarHandoff;
     let medium = Medium::new(1.0 / 101.0, 100.0 / 101.0, 0.0, 1.0).unwrap();
     let dipole = Dipole::new(&medium);
-    let (start, _) = normal_incidence(1.0);
+    let (start, _) = PathStart::pencil_beam(1.0);
     for placement in [SourcePlacement::Paper, SourcePlacement::Nearest] {
         let config = WalkConfig::with_method(Method::Hybrid(placement));
         let eye: Vec<f64> = (0..100_000)

@@ -506,6 +506,17 @@ pub fn fresnel(data: &[u8]) {
         unit_within("refract_in", r.direction, 2e-6);
         assert!(r.direction.z <= 0.0, "refract_in points out: {r:?}");
     }
+    // E1's pencil beam is refract_in of −z at the origin of the half-space, bit for bit
+    // (bits, so that a NaN η compares too).
+    let (start, specular) = PathStart::pencil_beam(eta);
+    let normal = refract_in(Vec3::NEG_Z, n, eta);
+    let bits = |d: Vec3, w: f32, f: f32| [d.x, d.y, d.z, w, f].map(f32::to_bits);
+    assert_eq!(
+        bits(start.direction, start.weight, specular),
+        bits(normal.direction, normal.transmittance, normal.specular),
+        "pencil_beam({eta:e})"
+    );
+    assert_eq!((start.entry.point, start.entry.normal), (Vec3::ZERO, n));
 }
 
 /// How far F_r(η, cos_i) and F_r(1/η, cos_t) may differ in f32: reciprocity is exact,

@@ -12,10 +12,10 @@
 
 use sss_kernel::dipole::{Dipole, DipolePair};
 use sss_kernel::frame::Frame;
-use sss_kernel::geometry::{HalfSpace, SurfacePoint};
+use sss_kernel::geometry::HalfSpace;
 use sss_kernel::hybrid::{IsotropicSource, SourcePlacement};
 use sss_kernel::rng::{stream, unit_f32, Stream};
-use sss_kernel::walk::{photon_walk, refract_in, Method, Outcome, PathStart, Tally, WalkConfig};
+use sss_kernel::walk::{photon_walk, Method, Outcome, PathStart, Tally, WalkConfig};
 use sss_kernel::{Medium, Vec3};
 
 /// The ring histogram: exits and dipole contributions by ring, with their totals.
@@ -175,16 +175,7 @@ pub fn run_e1(
         Method::MonteCarlo => None,
         Method::Hybrid(p) => Some(p),
     };
-    let entry = refract_in(Vec3::NEG_Z, Vec3::Z, medium.eta());
-    let start = PathStart {
-        entry: SurfacePoint {
-            point: Vec3::ZERO,
-            normal: Vec3::Z,
-            distance: 0.0,
-        },
-        direction: entry.direction,
-        weight: entry.transmittance,
-    };
+    let (start, specular) = PathStart::pencil_beam(medium.eta());
     let mut tally = RingTally::new(medium, placement, rings, width);
     let (mut events, mut outcomes, mut exited, mut imbalance) = (0, [0; 5], 0.0, 0.0);
     for k in 0..photons {
@@ -213,7 +204,7 @@ pub fn run_e1(
         method: config.method,
         photons,
         seed,
-        specular: f64::from(entry.specular),
+        specular: f64::from(specular),
         tally,
         events,
         outcomes,

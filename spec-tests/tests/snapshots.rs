@@ -11,7 +11,7 @@ use std::fmt::Write as _;
 
 use sss_kernel::dipole::Dipole;
 use sss_kernel::flight::sample_free_flight;
-use sss_kernel::geometry::{HalfSpace, SurfacePoint};
+use sss_kernel::geometry::HalfSpace;
 use sss_kernel::hybrid::SourcePlacement;
 use sss_kernel::phase::{sample_hg, sample_hg_cos};
 use sss_kernel::rng::{stream, unit_f32, unit_f64};
@@ -171,16 +171,7 @@ fn value_stability_of_the_samplers() {
 
     let _ = writeln!(s, "photon_walk on HalfSpace, stream (1, 0)");
     let medium = Medium::new(0.01, 0.99, 0.5, 1.3).expect("valid");
-    let entry = refract_in(Vec3::NEG_Z, Vec3::Z, medium.eta());
-    let start = PathStart {
-        entry: SurfacePoint {
-            point: Vec3::ZERO,
-            normal: Vec3::Z,
-            distance: 0.0,
-        },
-        direction: entry.direction,
-        weight: entry.transmittance,
-    };
+    let (start, _) = PathStart::pencil_beam(medium.eta());
     for method in [
         Method::MonteCarlo,
         Method::Hybrid(SourcePlacement::Paper),

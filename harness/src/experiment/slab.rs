@@ -41,12 +41,10 @@ use std::time::Instant;
 use indicatif::ProgressBar;
 use sss_kernel::dipole::{Dipole, DipolePair};
 use sss_kernel::frame::Frame;
-use sss_kernel::geometry::{HalfSpace, SurfacePoint};
+use sss_kernel::geometry::HalfSpace;
 use sss_kernel::hybrid::{IsotropicSource, SourcePlacement};
 use sss_kernel::rng::{stream, unit_f32, unit_f64};
-use sss_kernel::walk::{
-    photon_walk, refract_in, Ledger, Method, Outcome, PathStart, Tally, WalkConfig,
-};
+use sss_kernel::walk::{photon_walk, Ledger, Method, Outcome, PathStart, Tally, WalkConfig};
 use sss_kernel::{Medium, Vec3};
 
 use crate::parallel::{chunk_range, Merge, Runner};
@@ -173,17 +171,7 @@ pub struct SlabConfig {
 /// Returns the path start (origin, normal +z, refracted direction, weight F_t) and F_r.
 #[must_use]
 pub fn pencil_beam(medium: &Medium) -> (PathStart, f32) {
-    let refraction = refract_in(-Vec3::Z, Vec3::Z, medium.eta());
-    let start = PathStart {
-        entry: SurfacePoint {
-            point: Vec3::ZERO,
-            normal: Vec3::Z,
-            distance: 0.0,
-        },
-        direction: refraction.direction,
-        weight: refraction.transmittance,
-    };
-    (start, refraction.specular)
+    PathStart::pencil_beam(medium.eta())
 }
 
 /// The energy ledgers of many photons, summed in f64 (see `sss_kernel::walk::Ledger`).

@@ -101,6 +101,27 @@ pub struct PathStart {
     pub weight: f32,
 }
 
+impl PathStart {
+    /// E1's pencil beam: light along −z at normal incidence on the half-space z ≤ 0
+    /// ([`crate::geometry::HalfSpace`]), entering at the origin (outward normal +z) through
+    /// a boundary of relative index `eta`. Returns the start (direction and weight from
+    /// [`refract_in`]) and the specular fraction F_r that does not get in.
+    #[must_use]
+    pub fn pencil_beam(eta: f32) -> (Self, f32) {
+        let entry = refract_in(Vec3::NEG_Z, Vec3::Z, eta);
+        let start = Self {
+            entry: SurfacePoint {
+                point: Vec3::ZERO,
+                normal: Vec3::Z,
+                distance: 0.0,
+            },
+            direction: entry.direction,
+            weight: entry.transmittance,
+        };
+        (start, entry.specular)
+    }
+}
+
 /// How light arriving from outside along `incident` (unit, `incident · normal < 0`)
 /// enters through a smooth boundary with outward unit `normal` and relative index η:
 /// the refracted direction, the transmitted fraction F_t(η, cos_i) and the specular
