@@ -389,12 +389,8 @@ pub struct DipolePair {
     sigma_tr: f64,
     z_r: f64,
     z_v: f64,
-    /// P(real) = e^(−σtr z_r) / (e^(−σtr z_r) + e^(−σtr z_v)).
-    p_real: f64,
-    /// P(virtual) = 1 − P(real), computed on its own so that a small one is accurate.
-    p_virtual: f64,
-    /// e^(−σtr |z_v − z_r|) ∈ [0, 1]: the far term's total over the near term's.
-    far_over_near: f64,
+    /// The term probabilities and the ratio of the terms' totals.
+    split: TermSplit,
 }
 
 /// How a pair's total divides between its terms, from the optical gap
@@ -402,8 +398,11 @@ pub struct DipolePair {
 /// and the farther q/(1 + q). One `exp`; exact when both totals underflow.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct TermSplit {
+    /// P(real) = e^(−σtr z_r) / (e^(−σtr z_r) + e^(−σtr z_v)).
     p_real: f64,
+    /// P(virtual) = 1 − P(real), computed on its own so that a small one is accurate.
     p_virtual: f64,
+    /// e^(−σtr |z_v − z_r|) ∈ [0, 1]: the far term's total over the near term's.
     far_over_near: f64,
 }
 
@@ -437,15 +436,12 @@ impl DipolePair {
     #[must_use]
     pub fn new(sigma_tr: f64, z_r: f64, z_v: f64) -> Self {
         let (s, z_r, z_v) = (clean_length(sigma_tr), clean_length(z_r), clean_length(z_v));
-        // May be ±∞, never NaN: both factors are finite.
-        let split = TermSplit::of_gap(s * (z_v - z_r));
         Self {
             sigma_tr: s,
             z_r,
             z_v,
-            p_real: split.p_real,
-            p_virtual: split.p_virtual,
-            far_over_near: split.far_over_near,
+            // The gap may be ±∞, never NaN: both factors are finite.
+            split: TermSplit::of_gap(s * (z_v - z_r)),
         }
     }
 
@@ -458,9 +454,7 @@ impl DipolePair {
             sigma_tr,
             z_r: z,
             z_v: clean_length(z + gap_length),
-            p_real: split.p_real,
-            p_virtual: split.p_virtual,
-            far_over_near: split.far_over_near,
+            split,
         }
     }
 
@@ -482,12 +476,12 @@ impl DipolePair {
     /// The probability of sampling the real term, ∝ e^(−σtr z_r) (1/2 when σtr = 0).
     #[must_use]
     pub const fn p_real(&self) -> f64 {
-        self.p_real
+        self.split.p_real
     }
     /// The probability of sampling the virtual term, ∝ e^(−σtr z_v).
     #[must_use]
     pub const fn p_virtual(&self) -> f64 {
-        self.p_virtual
+        self.split.p_virtual
     }
 
     /// The depth of one term.
@@ -527,7 +521,7 @@ impl DipolePair {
         } else {
             self.z_v
         };
-        source_total(self.sigma_tr, near) * (1.0 + self.far_over_near)
+        source_total(self.sigma_tr, near) * (1.0 + self.split.far_over_near)
     }
 
     /// The normalised radial CDF `P(R < r) = ring(0, r) / total()`, as the mixture
@@ -537,16 +531,16 @@ impl DipolePair {
     #[must_use]
     pub fn cdf(&self, r: f64) -> f64 {
         // p_real + p_virtual may round to 1 + 2⁻⁵²: clamp so the mixture stays in [0, 1].
-        (self.p_real * source_cdf(self.sigma_tr, self.z_r, r)
-            + self.p_virtual * source_cdf(self.sigma_tr, self.z_v, r))
+        (self.split.p_real * source_cdf(self.sigma_tr, self.z_r, r)
+            + self.split.p_virtual * source_cdf(self.sigma_tr, self.z_v, r))
         .min(1.0)
     }
 
     /// The complement `P(R ≥ r)` of [`DipolePair::cdf`], accurate in the tail.
     #[must_use]
     pub fn ccdf(&self, r: f64) -> f64 {
-        (self.p_real * source_ccdf(self.sigma_tr, self.z_r, r)
-            + self.p_virtual * source_ccdf(self.sigma_tr, self.z_v, r))
+        (self.split.p_real * source_ccdf(self.sigma_tr, self.z_r, r)
+            + self.split.p_virtual * source_ccdf(self.sigma_tr, self.z_v, r))
         .min(1.0)
     }
 
@@ -557,8 +551,8 @@ impl DipolePair {
     pub fn area_pdf(&self, r: f64) -> f64 {
         let r = clean_length(r);
         tame(
-            self.p_real * source_area_density(self.sigma_tr, self.z_r, r)
-                + self.p_virtual * source_area_density(self.sigma_tr, self.z_v, r),
+            self.split.p_real * source_area_density(self.sigma_tr, self.z_r, r)
+                + self.split.p_virtual * source_area_density(self.sigma_tr, self.z_v, r),
         )
     }
 
@@ -614,7 +608,7 @@ impl DipolePair {
 
     /// The sampled radius (rounded to f32) and the term it came from.
     fn sample_radius_and_term(&self, xi_term: f32, xi_radius: f32) -> (f32, DipoleTerm) {
-        let term = if unit(xi_term) < self.p_real {
+        let term = if unit(xi_term) < self.split.p_real {
             DipoleTerm::Real
         } else {
             DipoleTerm::Virtual
@@ -743,11 +737,6 @@ impl Dipole {
     pub fn corrected(&self, z_ra: f32) -> DipolePair {
         // The term split depends only on σtr · 4AD, so it is R_d's own (no exp per source).
         let pair = &self.pair;
-        let split = TermSplit {
-            p_real: pair.p_real,
-            p_virtual: pair.p_virtual,
-            far_over_near: pair.far_over_near,
-        };
-        DipolePair::with_split(pair.sigma_tr, f64::from(z_ra), self.four_a_d, split)
+        DipolePair::with_split(pair.sigma_tr, f64::from(z_ra), self.four_a_d, pair.split)
     }
 }
