@@ -107,6 +107,7 @@ impl PathStart {
     /// a boundary of relative index `eta`. Returns the start (direction and weight from
     /// [`refract_in`]) and the specular fraction F_r that does not get in.
     #[must_use]
+    #[inline]
     pub fn pencil_beam(eta: f32) -> (Self, f32) {
         let entry = refract_in(Vec3::NEG_Z, Vec3::Z, eta);
         let start = Self {
