@@ -26,7 +26,7 @@
 //!
 //! ## The walk loop
 //! Each photon runs exactly as in `sss slab` (see `crate::experiment::slab`): the pencil
-//! beam of [`pencil_beam`], the kernel's `photon_walk` on [`HalfSpace`] with
+//! beam of [`PathStart::pencil_beam`], the kernel's `photon_walk` on [`HalfSpace`] with
 //! `WalkConfig::with_method` (the kernel's defaults: implicit capture, roulette below
 //! weight 1e-4 with survival 0.1, MCML's estimator; printed with the results), photon `i`
 //! on `stream(seed, i)`. The tally is lean, like a renderer's or MCML's: the exit weight
@@ -55,7 +55,7 @@ use super::figures::{e5_scene, E5_VARIANTS};
 use super::{at_least_one, CliError};
 use crate::experiment::chandrasekhar::exact_reflectance;
 use crate::experiment::events::ratio_medium;
-use crate::experiment::slab::{pencil_beam, run_slab, Rings, SlabConfig, SlabMethod};
+use crate::experiment::slab::{run_slab, Rings, SlabConfig, SlabMethod};
 use crate::parallel::{Runner, CHUNK_PHOTONS};
 use crate::render::{self, Pool, RenderMethod, Stop};
 use crate::scene::method_from_names;
@@ -448,7 +448,7 @@ pub fn walk_row(ratio: f64, g: f32, method: WalkMethod, budget: Budget, seed: u6
     // The media of WALK_MEDIA are valid by construction.
     let medium = ratio_medium(ratio, g, 1.0).expect("a valid E1 medium");
     let walk = walk_config(method);
-    let (start, _) = pencil_beam(&medium);
+    let (start, _) = PathStart::pencil_beam(medium.eta());
     let dipole = Dipole::new(&medium);
     let mut sums = RowSums::default();
     let cpu_started = thread_cpu_seconds();

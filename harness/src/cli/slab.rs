@@ -85,7 +85,7 @@ pub struct SlabArgs {
     /// Seed: photon i draws from stream (seed, i).
     #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub seed: u64,
-    /// Ring width Δr [length].
+    /// Ring width Δr \[length\].
     #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
     pub dr: f64,
     /// Number of rings.

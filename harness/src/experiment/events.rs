@@ -4,7 +4,7 @@
 //! for the hybrid method (implicit absorption, `paper` placement: events until it
 //! switches or leaves), with the wall-clock time per photon.
 //!
-//! The beam and the half-space are E1's ([`super::slab::pencil_beam`]); σt = 1, so
+//! The beam and the half-space are E1's ([`PathStart::pencil_beam`]); σt = 1, so
 //! σa = 1/(1 + R) and σs = R/(1 + R) for R = σs/σa. Event counts are summed as integers,
 //! so their means do not depend on the thread count either.
 
@@ -17,9 +17,9 @@ use sss_kernel::rng::stream;
 use sss_kernel::walk::{photon_walk, Absorption, Method, Outcome, WalkConfig};
 use sss_kernel::{Medium, MediumError};
 
-use super::slab::pencil_beam;
 use crate::parallel::{chunk_range, Merge, Runner};
 use crate::stats::mean_and_stderr;
+use sss_kernel::walk::PathStart;
 
 /// The paper's σs/σa grid of Fig. 6a.
 pub const PAPER_RATIOS: [f64; 9] = [1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0, 3000.0, 10000.0];
@@ -136,7 +136,7 @@ pub struct EventsPoint {
 /// The tally of chunk `chunk` of `point` (the unit of parallel work).
 #[must_use]
 pub fn events_chunk(point: &EventsPoint, chunk: u64) -> EventTally {
-    let (start, _) = pencil_beam(&point.medium);
+    let (start, _) = PathStart::pencil_beam(point.medium.eta());
     let walk = point.method.walk(point.max_events);
     let mut tally = EventTally::default();
     for index in chunk_range(point.photons, chunk) {

@@ -6,7 +6,7 @@
 //! * The beam arrives along −z at the origin of [`HalfSpace`] (surface z = 0). Its entry
 //!   is MCML's deterministic specular term: the fraction F_r(η, 1) = ((η−1)/(η+1))² is
 //!   reported as `specular` and never enters R or `rd_total`; every photon starts at the
-//!   origin with weight F_t = 1 − F_r ([`pencil_beam`]).
+//!   origin with weight F_t = 1 − F_r ([`PathStart::pencil_beam`]).
 //! * Everything is **per incident photon**: ring sums are divided by the number of photons
 //!   and, for R(r), by the ring's area π((i+1)² − i²)Δr², so R(r) is a density per unit
 //!   area averaged over the ring [iΔr, (i+1)Δr). `rd_total` counts all diffuse
@@ -164,14 +164,6 @@ pub struct SlabConfig {
     pub rings: Rings,
     /// The event bound of a path (`WalkConfig::max_events`).
     pub max_events: u32,
-}
-
-/// The pencil beam of E1: light along −z entering at the origin, and its specular part.
-///
-/// Returns the path start (origin, normal +z, refracted direction, weight F_t) and F_r.
-#[must_use]
-pub fn pencil_beam(medium: &Medium) -> (PathStart, f32) {
-    PathStart::pencil_beam(medium.eta())
 }
 
 /// The energy ledgers of many photons, summed in f64 (see `sss_kernel::walk::Ledger`).
@@ -378,7 +370,7 @@ impl SlabRun {
     /// Prepares `method` on `config`.
     #[must_use]
     pub fn new(config: &SlabConfig, method: SlabMethod) -> Self {
-        let (start, specular) = pencil_beam(&config.medium);
+        let (start, specular) = PathStart::pencil_beam(config.medium.eta());
         let walk_method = match method {
             SlabMethod::Hybrid(placement) => Method::Hybrid(placement),
             SlabMethod::MonteCarlo | SlabMethod::Dipole => Method::MonteCarlo,

@@ -26,7 +26,7 @@
 //! twice: the closest-point query's tree has the binary tree's leaves (most hold two
 //! triangles; 18,926 nodes on the bunny, 13,000 of them with only leaves), and the ray and
 //! ball queries' tree may take any subtree of at most [`MAX_LEAF`] triangles as one leaf
-//! and is collapsed by surface area instead ([`collapse_sah`]: 8,566 nodes, 76 % of them
+//! and is collapsed by surface area instead (`collapse_sah`: 8,566 nodes, 76 % of them
 //! full, against 10,556 for the greedy collapse with such leaves). The first keeps the closest-point query's order of visits, which decides
 //! its ties (several triangles share a nearest vertex); the others' answers do not depend
 //! on the order but exact ties in t, which the sets measured never had.
