@@ -4,14 +4,15 @@
 //!
 //! ```text
 //! cargo build --release -p sss-kernel --example walk_perf
-//! target/release/examples/walk_perf <σs/σa> <g> mc|hybrid <photons>
+//! target/release/examples/walk_perf <σs/σa> <g> mc|hybrid|hybrid-dipole <photons>
 //! valgrind --tool=callgrind target/release/examples/walk_perf 100 0 mc 20000
 //! ```
 //!
 //! Prints the total reflectance with its standard error, the scattering events (exact, for
 //! instructions per event under callgrind) and photons and events per second (wall clock,
 //! noisy on a shared machine). `SEED` in the environment sets the global seed (default 1);
-//! photon i draws from `rng::stream(SEED, i)`.
+//! photon i draws from `rng::stream(SEED, i)`. `hybrid-dipole` adds `sss bench`'s per-switch
+//! dipole work to the hybrid walk.
 
 use std::time::Instant;
 
@@ -33,6 +34,26 @@ impl Tally for Weight {
         self.0 += f64::from(source.weight);
         self.1 = Some(*source);
     }
+}
+
+/// One photon on its own stream, in a function of its own: the walk is compiled as a
+/// caller compiles it, with the configuration and the start known only at run time, and
+/// its code does not depend on what else `main` holds. (Inlined into `main`, the walk's
+/// instruction count moved by 9 % when `main` gained the hybrid-dipole mode.)
+#[inline(never)]
+fn walk_one(
+    medium: &Medium,
+    config: &WalkConfig,
+    start: &PathStart,
+    tally: &mut Weight,
+    seed: u64,
+    i: u64,
+) -> (sss_kernel::walk::WalkSummary, rng::Stream) {
+    let mut rng = rng::stream(seed, i);
+    (
+        photon_walk(medium, &HalfSpace, config, start, tally, &mut rng),
+        rng,
+    )
 }
 
 fn main() {
@@ -63,8 +84,7 @@ fn main() {
     let t0 = Instant::now();
     for i in 0..photons {
         let before = tally.0;
-        let mut rng = rng::stream(seed, i);
-        let summary = photon_walk(&medium, &HalfSpace, &config, &start, &mut tally, &mut rng);
+        let (summary, mut rng) = walk_one(&medium, &config, &start, &mut tally, seed, i);
         if let (true, Some(source)) = (with_dipole, tally.1.take()) {
             // What `sss bench` does per switch: the corrected pair, its total and one
             // exact radius sample.

@@ -618,7 +618,9 @@ impl HgScatter {
     /// [`crate::frame::UNIT_NORM2_TOLERANCE`] (otherwise normalised first, as in
     /// [`scatter_hg`]).
     #[must_use]
-    #[inline]
+    // Always: left to itself the compiler calls it out of line from the walk loop, passing
+    // the directions through the stack (17 instructions an event more, measured).
+    #[inline(always)]
     pub fn scatter_bits(&self, incoming: Vec3, bits: u64) -> Vec3 {
         // m < 2²⁴ and 2²⁴ − m ≤ 2²⁴ convert exactly through i32 (one instruction on x86).
         let m = (bits >> 40) as i32;

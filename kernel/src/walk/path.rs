@@ -19,7 +19,41 @@ use crate::rng::unit_f32;
 /// (the eye walk's next-event estimation); `on_switch(rng, source)` runs once at a switch
 /// (the eye walk's hand-off).
 #[allow(clippy::too_many_arguments)] // the walk's inputs, its two outputs and two hooks
+#[inline]
 pub(crate) fn trace<S, T, R, Scatter, Switch>(
+    medium: &Medium,
+    surface: &S,
+    config: &WalkConfig,
+    start: &PathStart,
+    tally: &mut T,
+    rng: &mut R,
+    on_scatter: Scatter,
+    on_switch: Switch,
+) -> WalkSummary
+where
+    S: Surface + ?Sized,
+    T: Tally + ?Sized,
+    R: Rng + ?Sized,
+    Scatter: FnMut(&mut R, Vec3, Vec3, f32),
+    Switch: FnMut(&mut R, &IsotropicSource),
+{
+    // One loop per method: a pure Monte Carlo loop carries no switch rule, core depth or
+    // previous event, so it keeps more of its state in registers across the per-event
+    // libm calls (which clobber every vector register). 11 % fewer instructions per MC
+    // event in `sss slab`, the same bits; about 10 KB more flash on a Cortex-M4F.
+    match config.method {
+        Method::MonteCarlo => trace_as::<false, _, _, _, _, _>(
+            medium, surface, config, start, tally, rng, on_scatter, on_switch,
+        ),
+        Method::Hybrid(_) => trace_as::<true, _, _, _, _, _>(
+            medium, surface, config, start, tally, rng, on_scatter, on_switch,
+        ),
+    }
+}
+
+/// [`trace`] for one method: `HYBRID` is whether `config.method` is [`Method::Hybrid`].
+#[allow(clippy::too_many_arguments)]
+fn trace_as<const HYBRID: bool, S, T, R, Scatter, Switch>(
     medium: &Medium,
     surface: &S,
     config: &WalkConfig,
@@ -117,7 +151,7 @@ where
         position += direction * distance;
         events += 1;
 
-        if let Method::Hybrid(placement) = config.method {
+        if let (true, Method::Hybrid(placement)) = (HYBRID, config.method) {
             let in_core = surface.ball_is_free(position, core_depth);
             if rule.event(in_core) {
                 // p_{m+1} and p_m both in the core: the path becomes an isotropic source.
