@@ -93,6 +93,7 @@ fn unit(xi: f32) -> f64 {
 
 /// d = sqrt(r² + z²) for r, z in [0, 1e300], falling back to `hypot` where the squares
 /// would overflow or underflow.
+#[inline]
 fn distance(z: f64, r: f64) -> f64 {
     let m = if r > z { r } else { z };
     if m > 1e-150 && m < 1e150 {
@@ -196,6 +197,7 @@ fn ring_ordered(s: f64, z: f64, r_a: f64, r_b: f64) -> f64 {
 /// 1 at r = 0, decreasing to 0. z = 0 (a point mass at r = 0): 1 at r = 0, 0 beyond.
 /// Arguments are mapped as in [`DipolePair::new`]. See also [`source_cdf`].
 #[must_use]
+#[inline]
 pub fn source_ccdf(sigma_tr: f64, z: f64, r: f64) -> f64 {
     let (s, z, r) = (clean_length(sigma_tr), clean_length(z), clean_length(r));
     if z == 0.0 {
@@ -538,6 +540,7 @@ impl DipolePair {
 
     /// The complement `P(R ≥ r)` of [`DipolePair::cdf`], accurate in the tail.
     #[must_use]
+    #[inline]
     pub fn ccdf(&self, r: f64) -> f64 {
         (self.split.p_real * source_ccdf(self.sigma_tr, self.z_r, r)
             + self.split.p_virtual * source_ccdf(self.sigma_tr, self.z_v, r))
