@@ -27,9 +27,12 @@ What runs:
 * Ours: `sss bench --only walk --json --seconds S`, the kernel's default walk (implicit
   capture, roulette at 1e-4 with survival 0.1), the mc rows, one thread; its CPU time is
   the thread's.
-* Rounds: MCML's five rows, then ours, then the next round; the ratio of each round is
-  taken within the round and the table gives the median of the rounds (these machines are
-  shared; rates of the same program vary by tens of per cent between minutes).
+* Rounds: MCML's five rows, then ours, then the next round. These machines are shared and
+  the rate of one program varies by tens of per cent between minutes, and only ever
+  downwards, so the table gives each program's best round (its rate when nothing else
+  interfered) and the ratio of the two bests, beside the median of the per-round ratios.
+  Short rows and many rounds (the defaults: 1 s, 9 rounds) suit that better than a few
+  long ones.
 * Total diffuse reflectance: MCML's RAT line, ours with its standard error, and the exact
   value 1 - H(1) sqrt(1 - alpha) for g = 0 (printed by `sss bench`). MCML reports no
   standard error; it has about the same variance per photon as ours (the same estimator),
@@ -117,8 +120,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--mcml", required=True, help="the MCML 1.2.2 binary (see the docstring)")
     ap.add_argument("--sss", default=default_sss, help="the release sss binary")
-    ap.add_argument("--rounds", type=int, default=3, help="alternated rounds (median)")
-    ap.add_argument("--seconds", type=float, default=6.0, help="seconds per row and program")
+    ap.add_argument("--rounds", type=int, default=9, help="alternated rounds")
+    ap.add_argument("--seconds", type=float, default=1.0, help="seconds per row and program")
     args = ap.parse_args()
     if args.rounds < 1:
         sys.exit(f"--rounds must be at least 1, got {args.rounds}")
@@ -147,8 +150,8 @@ def main():
     print(f"MCML against sss bench, one thread each, E1 (eta = 1), {args.rounds} rounds")
     print(f"load average before {load_before}, after {load_after}; {os.cpu_count()} cores\n")
     print(
-        "| σs/σa | g | MCML photons/CPU s | sss photons/CPU s | ratio (CPU) | ratio (wall) "
-        "| rounds (CPU) | MCML R | sss R ± SE | exact |"
+        "| σs/σa | g | MCML best photons/CPU s | sss best photons/CPU s | ratio of bests "
+        "| median ratio (CPU) | median ratio (wall) | MCML R | sss R ± SE | exact |"
     )
     print("|---|---|---|---|---|---|---|---|---|---|")
     for row in ROWS:
@@ -166,10 +169,9 @@ def main():
         if exact is not None and g == 0.0:
             mcml_r += f" ({(last_t['rd_total'] - exact) / se_mcml:+.1f} σ)"
         print(
-            f"| {ratio:g} | {g:g} | {statistics.median(mc_rate):,.0f} "
-            f"| {statistics.median(our_rate):,.0f} | **{statistics.median(cpu_ratio):.2f}** "
-            f"| {statistics.median(wall_ratio):.2f} "
-            f"| {', '.join(f'{x:.2f}' for x in cpu_ratio)} | {mcml_r} "
+            f"| {ratio:g} | {g:g} | {max(mc_rate):,.0f} | {max(our_rate):,.0f} "
+            f"| **{max(our_rate) / max(mc_rate):.2f}** | {statistics.median(cpu_ratio):.2f} "
+            f"| {statistics.median(wall_ratio):.2f} | {mcml_r} "
             f"| {last_o['rd_total']:.5f} ± {last_o['rd_total_stderr']:.5f} "
             f"| {'—' if exact is None or g != 0.0 else f'{exact:.5f}'} |"
         )

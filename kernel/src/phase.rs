@@ -582,6 +582,7 @@ impl HgScatter {
     /// The sampler for anisotropy `g`, clamped to ±[`G_LIMIT`] (NaN → 0) as everywhere in
     /// this module.
     #[must_use]
+    #[inline]
     pub fn new(g: f32) -> Self {
         let g = clamp_g(g);
         // For g ≥ 0 (−0.0 included) sample_hg_cos runs ends_forward(g, …), else
