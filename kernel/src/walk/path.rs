@@ -39,7 +39,7 @@ where
 {
     // One loop per method: a pure Monte Carlo loop carries no switch rule, core depth or
     // previous event, so it keeps more of its state in registers across the per-event
-    // libm calls (which clobber every vector register). 11 % fewer instructions per MC
+    // libm calls (which clobber every vector register). 9–11 % fewer instructions per MC
     // event in `sss slab`, the same bits; about 10 KB more flash on a Cortex-M4F.
     match config.method {
         Method::MonteCarlo => trace_as::<false, _, _, _, _, _>(
