@@ -340,6 +340,18 @@ fn distance4(n: &Node4, p: &[f32x4; 3], bound: f32) -> (f32x4, u32) {
     (d2, take & n.valid)
 }
 
+/// The mask of the valid lanes of a node whose box is within squared distance `r2` of
+/// `p`: the squared distances of [`distance4`] to the bit, from the point clamped to each
+/// box (`p − clamp(p)` is `±` the same difference, so the same squares).
+#[inline(always)]
+fn reach4(n: &Node4, p: &[f32x4; 3], r2: f32x4) -> u32 {
+    let dx = p[0].fast_max(n.min_x).fast_min(n.max_x) - p[0];
+    let dy = p[1].fast_max(n.min_y).fast_min(n.max_y) - p[1];
+    let dz = p[2].fast_max(n.min_z).fast_min(n.max_z) - p[2];
+    let d2 = dx * dx + dy * dy + dz * dz;
+    d2.cmp_le(r2).move_mask() as u32 & n.valid
+}
+
 /// The lanes of `mask` ordered for an ordered traversal: `out[..k]` in the order they are
 /// pushed, so that the last (popped first) has the least key and equal keys pop the
 /// higher lane first (the order of a stable insertion by decreasing key). Returns k.
@@ -1537,7 +1549,7 @@ impl Bvh {
         let mut node = 0_usize;
         loop {
             let n = &self.ray_nodes[node];
-            let (_, mask) = distance4(n, &p4, r2);
+            let mask = reach4(n, &p4, r2x4);
             let mut leaves = mask & n.leaves;
             while leaves != 0 {
                 let i = leaves.trailing_zeros() as usize & 3;
