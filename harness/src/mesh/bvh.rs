@@ -1567,14 +1567,14 @@ impl Bvh {
             }
             let inner = mask & !n.leaves;
             for i in 0..4 {
-                stack[sp] = n.link[i] >> LINK_BITS;
+                stack[sp] = n.link[i];
                 sp += (inner >> i) as usize & 1;
             }
             if sp == 0 {
                 return false;
             }
             sp -= 1;
-            node = stack[sp] as usize;
+            node = (stack[sp] >> LINK_BITS) as usize;
         }
     }
 
