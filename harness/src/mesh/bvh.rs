@@ -1544,8 +1544,13 @@ impl Bvh {
         // the order of the nodes does not matter for a free ball (the common answer), which
         // must visit every node within reach anyway; so every lane is written to the stack
         // and the stack pointer advanced past the inner ones within reach, without a branch.
+        // The entry popped next is this node's highest inner lane in reach (the last one
+        // written) if it has one, else the entry below: both are read before the stores,
+        // from the node and from the stack, and one is selected without a branch, so that
+        // the next node's address does not wait for the stores and the stack pointer.
+        // `stack[0]` is a sentinel, so that the entry below always has an index.
         let mut stack = [0_u32; N];
-        let mut sp = 0;
+        let mut sp = 1;
         let mut node = 0_usize;
         loop {
             let n = &self.ray_nodes[node];
@@ -1566,15 +1571,18 @@ impl Bvh {
                 };
             }
             let inner = mask & !n.leaves;
+            let below = stack[sp - 1];
+            let last = n.link[(31 - (inner | 1).leading_zeros()) as usize & 3];
             for i in 0..4 {
                 stack[sp] = n.link[i];
                 sp += (inner >> i) as usize & 1;
             }
-            if sp == 0 {
+            if sp == 1 {
                 return false;
             }
             sp -= 1;
-            node = (stack[sp] >> LINK_BITS) as usize;
+            let own = 0_u32.wrapping_sub(u32::from(inner != 0));
+            node = ((below ^ ((below ^ last) & own)) >> LINK_BITS) as usize;
         }
     }
 
