@@ -340,6 +340,18 @@ fn distance4(n: &Node4, p: &[f32x4; 3], bound: f32) -> (f32x4, u32) {
     (d2, take & n.valid)
 }
 
+/// The mask of the valid lanes of a node whose box is within squared distance `r2` of
+/// `p`: the squared distances of [`distance4`] to the bit, from the point clamped to each
+/// box (`p − clamp(p)` is `±` the same difference, so the same squares).
+#[inline(always)]
+fn reach4(n: &Node4, p: &[f32x4; 3], r2: f32x4) -> u32 {
+    let dx = p[0].fast_max(n.min_x).fast_min(n.max_x) - p[0];
+    let dy = p[1].fast_max(n.min_y).fast_min(n.max_y) - p[1];
+    let dz = p[2].fast_max(n.min_z).fast_min(n.max_z) - p[2];
+    let d2 = dx * dx + dy * dy + dz * dz;
+    d2.cmp_le(r2).move_mask() as u32 & n.valid
+}
+
 /// The lanes of `mask` ordered for an ordered traversal: `out[..k]` in the order they are
 /// pushed, so that the last (popped first) has the least key and equal keys pop the
 /// higher lane first (the order of a stable insertion by decreasing key). Returns k.
@@ -1532,12 +1544,17 @@ impl Bvh {
         // the order of the nodes does not matter for a free ball (the common answer), which
         // must visit every node within reach anyway; so every lane is written to the stack
         // and the stack pointer advanced past the inner ones within reach, without a branch.
+        // The entry popped next is this node's highest inner lane in reach (the last one
+        // written) if it has one, else the entry below: both are read before the stores,
+        // from the node and from the stack, and one is selected without a branch, so that
+        // the next node's address does not wait for the stores and the stack pointer.
+        // `stack[0]` is a sentinel, so that the entry below always has an index.
         let mut stack = [0_u32; N];
-        let mut sp = 0;
+        let mut sp = 1;
         let mut node = 0_usize;
         loop {
             let n = &self.ray_nodes[node];
-            let (_, mask) = distance4(n, &p4, r2);
+            let mask = reach4(n, &p4, r2x4);
             let mut leaves = mask & n.leaves;
             while leaves != 0 {
                 let i = leaves.trailing_zeros() as usize & 3;
@@ -1554,15 +1571,18 @@ impl Bvh {
                 };
             }
             let inner = mask & !n.leaves;
+            let below = stack[sp - 1];
+            let last = n.link[(31 - (inner | 1).leading_zeros()) as usize & 3];
             for i in 0..4 {
-                stack[sp] = n.link[i] >> LINK_BITS;
+                stack[sp] = n.link[i];
                 sp += (inner >> i) as usize & 1;
             }
-            if sp == 0 {
+            if sp == 1 {
                 return false;
             }
             sp -= 1;
-            node = stack[sp] as usize;
+            let own = 0_u32.wrapping_sub(u32::from(inner != 0));
+            node = ((below ^ ((below ^ last) & own)) >> LINK_BITS) as usize;
         }
     }
 
