@@ -140,11 +140,52 @@ fn bad_options_fail_with_one_line_and_exit_code_2() {
         &["bench", "--threads", "0"],
         &["bench", "--e5-resolution", "0"],
         &["bench", "--scaling-spp", "0"],
+        &["bench", "--rounds", "0"],
+        &["bench", "--rounds", "-3"],
+        &["bench", "--rounds", "101"],
     ] {
         let out = sss(args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         let err = String::from_utf8(out.stderr).unwrap();
         assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
         assert!(err.starts_with("error: invalid "), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn rounds_keep_each_rows_fastest_and_do_not_change_its_answers() {
+    let args = ["bench", "--only", "walk", "--photons", "4096"];
+    let one = sss_json(&args);
+    let three = sss_json(&[&args[..], &["--rounds", "3"]].concat());
+    assert_eq!(three["walk_settings"]["rounds"], 3);
+    assert_eq!(one["walk_settings"]["rounds"], 1);
+    let (a, b) = (rows(&one, "walk"), rows(&three, "walk"));
+    assert_eq!(a.len(), b.len());
+    for (r1, r3) in a.iter().zip(&b) {
+        assert_eq!(r1["method"], r3["method"]);
+        // A fixed photon count: every round traces the same photons, so the reported
+        // round (whichever was fastest) has the one-round answers, bit for bit.
+        for key in [
+            "photons",
+            "rd_total",
+            "rd_total_stderr",
+            "events_per_photon",
+        ] {
+            assert_eq!(r1[key], r3[key], "{key}: {r1} vs {r3}");
+        }
+        let rates: Vec<f64> = r3["round_rates"]
+            .as_array()
+            .unwrap_or_else(|| panic!("no round_rates in {r3}"))
+            .iter()
+            .map(|x| x.as_f64().expect("a rate"))
+            .collect();
+        assert_eq!(rates.len(), 3, "{r3}");
+        assert!(rates.iter().all(|x| x.is_finite() && *x > 0.0), "{r3}");
+        let best = rates.iter().copied().fold(f64::MIN, f64::max);
+        let reported = r3["photons_per_cpu_s"]
+            .as_f64()
+            .unwrap_or_else(|| f(r3, "photons_per_s"));
+        assert_eq!(reported, best, "the row is its fastest round: {r3}");
+        assert_eq!(r1["round_rates"].as_array().map(Vec::len), Some(1), "{r1}");
     }
 }

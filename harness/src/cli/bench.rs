@@ -14,7 +14,10 @@
 //!   errors (MC must be unbiased; the hybrid's deviation is the dipole's approximation,
 //!   not noise).
 //!   Then the hybrid/MC ratios at σs/σa = 1000 (issue 7 targets: ≥ 50× fewer events
-//!   per photon, ≥ 30× more photons/s).
+//!   per photon, ≥ 30× more photons/s). With `--rounds N` each medium's MC and hybrid rows
+//!   run N times in turn and each row is its fastest round (`round_rates` lists them all):
+//!   noise on a shared machine only slows a run down, so the best of alternated rounds is
+//!   the steadier figure for the ratios.
 //! * `scaling`: wall time on 1 and on `--threads` threads of an E1 slab run (pure MC,
 //!   σs/σa = 100, the parallel driver `crate::parallel` through
 //!   [`run_slab`]) and of a hybrid render of the thick bunny (`crate::render`), with the
@@ -80,6 +83,9 @@ pub const TARGETS: (f64, f64) = (50.0, 30.0);
 /// Photons per walk row with `--quick` (and no `--photons`).
 pub const QUICK_PHOTONS: u64 = 20_000;
 
+/// The most `--rounds` accepted.
+pub const MAX_ROUNDS: u32 = 100;
+
 /// The longest `--seconds` accepted.
 pub const MAX_SECONDS: f64 = 3600.0;
 
@@ -112,6 +118,12 @@ pub struct BenchArgs {
     /// Photons per walk row (instead of --seconds; --quick: 20000).
     #[arg(long, allow_negative_numbers = true)]
     pub photons: Option<u64>,
+    /// Alternated rounds of the walk group (default 1): each medium's MC and hybrid rows
+    /// run this many times in turn, and each row reports its fastest round (photons per
+    /// CPU second where the OS gives it, else per second). A shared machine's noise only
+    /// ever slows a run down, so the best round is the steadier figure.
+    #[arg(long, allow_negative_numbers = true)]
+    pub rounds: Option<i64>,
     /// Photons of the scaling group's slab run (default 2000000: a few seconds, long enough
     /// to see past a shared machine's noise; --quick 32768).
     #[arg(long, allow_negative_numbers = true)]
@@ -159,6 +171,8 @@ pub struct BenchPlan {
     pub groups: Vec<Group>,
     /// Each walk row's budget.
     pub budget: Budget,
+    /// Alternated rounds of the walk group (at least 1).
+    pub rounds: u32,
     /// The slab run of the scaling group.
     pub scaling_photons: u64,
     /// The render of the scaling group: side and spp.
@@ -203,6 +217,15 @@ impl BenchArgs {
             (None, None) if self.quick => Budget::Photons(QUICK_PHOTONS),
             (None, None) => Budget::Seconds(2.0),
         };
+        let rounds = match self.rounds {
+            None => 1,
+            Some(n) if (1..=i64::from(MAX_ROUNDS)).contains(&n) => n as u32,
+            Some(n) => {
+                return Err(CliError::Input(format!(
+                    "invalid rounds = {n}: expected an integer from 1 to {MAX_ROUNDS}"
+                )))
+            }
+        };
         let quick = self.quick;
         let scaling_photons =
             self.scaling_photons
@@ -245,6 +268,7 @@ impl BenchArgs {
         Ok(BenchPlan {
             groups,
             budget,
+            rounds,
             scaling_photons,
             scaling_render,
             e5_render,
@@ -331,6 +355,8 @@ pub struct WalkSettings {
     pub placement: &'static str,
     /// Threads (always 1: rates are per core).
     pub threads: usize,
+    /// Alternated rounds; each row is its fastest (`--rounds`).
+    pub rounds: u32,
 }
 
 /// One walk row.
@@ -368,6 +394,9 @@ pub struct WalkRow {
     pub mean_exit_radius: f64,
     /// Photons that reached the event bound.
     pub truncated: u64,
+    /// The rate of every round, in order (photons per CPU second where the OS gives it,
+    /// else per second); the row is the round with the largest.
+    pub round_rates: Vec<f64>,
 }
 
 /// What one photon left: its exit, or its isotropic source.
@@ -474,7 +503,7 @@ pub fn walk_row(ratio: f64, g: f32, method: WalkMethod, budget: Budget, seed: u6
     let (rd_total, rd_total_stderr) = mean_and_stderr(sums.sum, sums.sum_sq, sums.photons);
     let exact = exact_reflectance(&medium);
     let n = sums.photons as f64;
-    WalkRow {
+    let mut row = WalkRow {
         method: method.name(),
         ratio,
         g,
@@ -497,7 +526,10 @@ pub fn walk_row(ratio: f64, g: f32, method: WalkMethod, budget: Budget, seed: u6
             0.0
         },
         truncated: sums.truncated,
-    }
+        round_rates: Vec::new(),
+    };
+    row.round_rates = vec![round_rate(&row)];
+    row
 }
 
 /// The hybrid against MC at σs/σa = [`RATIO_ROW`], g = 0.
@@ -587,15 +619,45 @@ fn note(quiet: bool, message: &str) {
     }
 }
 
+/// The rate a round is judged by: photons per CPU second where the OS gives it.
+fn round_rate(row: &WalkRow) -> f64 {
+    row.photons_per_cpu_s.unwrap_or(row.photons_per_s)
+}
+
 fn walk_group(plan: &BenchPlan, quiet: bool) -> (Vec<WalkRow>, HybridVsMc) {
     let mut rows = Vec::new();
     for &(ratio, g) in &WALK_MEDIA {
-        for method in [WalkMethod::MonteCarlo, WalkMethod::Hybrid] {
-            note(
-                quiet,
-                &format!("walk {} sigma_s/sigma_a = {ratio}, g = {g}", method.name()),
-            );
-            rows.push(walk_row(ratio, g, method, plan.budget, plan.seed));
+        // MC and hybrid alternate round by round, so that both meet the same moments of a
+        // shared machine; each keeps its fastest round.
+        let mut best: [Option<WalkRow>; 2] = [None, None];
+        let mut rates: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+        for round in 1..=plan.rounds {
+            for (k, method) in [WalkMethod::MonteCarlo, WalkMethod::Hybrid]
+                .into_iter()
+                .enumerate()
+            {
+                note(
+                    quiet,
+                    &format!(
+                        "walk {} sigma_s/sigma_a = {ratio}, g = {g} (round {round}/{})",
+                        method.name(),
+                        plan.rounds
+                    ),
+                );
+                let row = walk_row(ratio, g, method, plan.budget, plan.seed);
+                rates[k].push(round_rate(&row));
+                if best[k]
+                    .as_ref()
+                    .is_none_or(|b| round_rate(&row) > round_rate(b))
+                {
+                    best[k] = Some(row);
+                }
+            }
+        }
+        for (row, rates) in best.into_iter().zip(rates) {
+            let mut row = row.expect("at least one round");
+            row.round_rates = rates;
+            rows.push(row);
         }
     }
     let find = |m: &str| {
@@ -750,6 +812,7 @@ pub fn run_plan(plan: &BenchPlan, quick: bool, quiet: bool) -> Result<BenchRepor
                     max_events: walk.max_events,
                     placement: SourcePlacement::Paper.name(),
                     threads: 1,
+                    rounds: plan.rounds,
                 });
                 let (rows, ratios) = walk_group(plan, quiet);
                 report.walk = Some(rows);
@@ -810,6 +873,13 @@ pub fn markdown(report: &BenchReport) -> String {
             "Walk: {} absorption, roulette below {:e} with survival {}, at most {} events; hybrid placement {}.\n",
             cfg.absorption, cfg.roulette_threshold, cfg.roulette_survival, cfg.max_events, cfg.placement
         );
+        if cfg.rounds > 1 {
+            let _ = writeln!(
+                s,
+                "Each row is the fastest of {} rounds, MC and hybrid alternated.\n",
+                cfg.rounds
+            );
+        }
         let _ = writeln!(
             s,
             "| method | σs/σa | g | photons | photons/s | photons/CPU-s | events/photon | M events/s | R total ± SE | exact | (R − exact)/SE |"
