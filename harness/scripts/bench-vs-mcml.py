@@ -40,7 +40,6 @@ What runs:
 """
 
 import argparse
-import json
 import os
 import re
 import statistics
@@ -49,15 +48,9 @@ import sys
 import tempfile
 import time
 
+from sss_bench_json import loadavg, sss_mc_rows
+
 ROWS = [(10.0, 0.0), (100.0, 0.0), (100.0, 0.5), (100.0, 0.9), (1000.0, 0.0)]
-
-
-def loadavg():
-    try:
-        with open("/proc/loadavg") as f:
-            return " ".join(f.read().split()[:3])
-    except OSError:
-        return "unknown"
 
 
 def mci_text(ratio, g, photons, output):
@@ -105,13 +98,6 @@ def mcml_run(binary, workdir, ratio, g, photons):
     return {"photons": photons, "wall": wall, "cpu": cpu, "rd_total": float(m.group(1))}
 
 
-def sss_rows(binary, seconds):
-    cmd = [binary, "bench", "--only", "walk", "--json", "--quiet", "--seconds", str(seconds)]
-    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
-    report = json.loads(out)
-    if report["debug_assertions"]:
-        sys.exit(f"{binary} has debug assertions: build it with --release")
-    return {(r["ratio"], r["g"]): r for r in report["walk"] if r["method"] == "mc"}
 
 
 def main():
@@ -143,7 +129,7 @@ def main():
         print(f"round {r + 1}/{args.rounds}: MCML ...", file=sys.stderr)
         theirs = {row: mcml_run(args.mcml, workdir, *row, sizes[row]) for row in ROWS}
         print(f"round {r + 1}/{args.rounds}: sss ...", file=sys.stderr)
-        ours = sss_rows(args.sss, args.seconds)
+        ours, _ = sss_mc_rows(args.sss, args.seconds)
         rounds.append((theirs, ours))
     load_after = loadavg()
 

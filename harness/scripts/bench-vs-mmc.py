@@ -54,12 +54,12 @@ milliseconds against seconds of photons.
 import argparse
 import contextlib
 import io
-import json
 import math
 import os
-import subprocess
 import sys
 import time
+
+from sss_bench_json import loadavg, sss_mc_rows
 
 # pmmc's OpenMP reads this when the library loads.
 os.environ["OMP_NUM_THREADS"] = "1"
@@ -69,14 +69,6 @@ ROWS = [(10.0, 0.0), (100.0, 0.0), (1000.0, 0.0), (100.0, 0.5), (100.0, 0.9)]
 BOX = (200.0, 200.0, 100.0)
 SOURCE = [100.5, 100.3, 0.0]  # off the diagonal edges of the split
 GATE = 1e-5  # seconds
-
-
-def loadavg():
-    try:
-        with open("/proc/loadavg") as f:
-            return " ".join(f.read().split()[:3])
-    except OSError:
-        return "unknown"
 
 
 def box_mesh(np):
@@ -194,15 +186,6 @@ def reference(np, ratio, g, photons, seed):
     return reflected.mean(), reflected.std(ddof=1) / np.sqrt(photons)
 
 
-def sss_rows(binary, seconds):
-    cmd = [binary, "bench", "--only", "walk", "--json", "--quiet", "--seconds", str(seconds)]
-    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
-    report = json.loads(out)
-    if report["debug_assertions"]:
-        sys.exit(f"{binary} has debug assertions: build it with --release")
-    return {(r["ratio"], r["g"]): r for r in report["walk"] if r["method"] == "mc"}, report
-
-
 def fmt_rate(x):
     return "—" if x is None else f"{x:,.0f}"
 
@@ -240,7 +223,7 @@ def main():
         print(f"warning: pmmc {version}, the recorded numbers are for 0.3.12", file=sys.stderr)
 
     load_before = loadavg()
-    ours, report = sss_rows(args.sss, args.seconds)
+    ours, report = sss_mc_rows(args.sss, args.seconds)
     node, elem = box_mesh(np)
     pmmc_run(pmmc, np, node, elem, 100.0, 0.0, 100, 1)  # warm-up, untimed
     theirs = {}
