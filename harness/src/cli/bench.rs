@@ -395,7 +395,8 @@ pub struct WalkRow {
     /// Photons that reached the event bound.
     pub truncated: u64,
     /// The rate of every round, in order (photons per CPU second where the OS gives it,
-    /// else per second); the row is the round with the largest.
+    /// else per second); the row is the round with the largest. Filled in by the walk
+    /// group, which runs the rounds.
     pub round_rates: Vec<f64>,
 }
 
@@ -503,7 +504,7 @@ pub fn walk_row(ratio: f64, g: f32, method: WalkMethod, budget: Budget, seed: u6
     let (rd_total, rd_total_stderr) = mean_and_stderr(sums.sum, sums.sum_sq, sums.photons);
     let exact = exact_reflectance(&medium);
     let n = sums.photons as f64;
-    let mut row = WalkRow {
+    WalkRow {
         method: method.name(),
         ratio,
         g,
@@ -526,10 +527,8 @@ pub fn walk_row(ratio: f64, g: f32, method: WalkMethod, budget: Budget, seed: u6
             0.0
         },
         truncated: sums.truncated,
-        round_rates: Vec::new(),
-    };
-    row.round_rates = vec![round_rate(&row)];
-    row
+        round_rates: Vec::new(), // the walk group's, which runs the rounds
+    }
 }
 
 /// The hybrid against MC at σs/σa = [`RATIO_ROW`], g = 0.
@@ -629,8 +628,7 @@ fn walk_group(plan: &BenchPlan, quiet: bool) -> (Vec<WalkRow>, HybridVsMc) {
     for &(ratio, g) in &WALK_MEDIA {
         // MC and hybrid alternate round by round, so that both meet the same moments of a
         // shared machine; each keeps its fastest round.
-        let mut best: [Option<WalkRow>; 2] = [None, None];
-        let mut rates: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+        let mut runs: [Vec<WalkRow>; 2] = [Vec::new(), Vec::new()];
         for round in 1..=plan.rounds {
             for (k, method) in [WalkMethod::MonteCarlo, WalkMethod::Hybrid]
                 .into_iter()
@@ -644,19 +642,16 @@ fn walk_group(plan: &BenchPlan, quiet: bool) -> (Vec<WalkRow>, HybridVsMc) {
                         plan.rounds
                     ),
                 );
-                let row = walk_row(ratio, g, method, plan.budget, plan.seed);
-                rates[k].push(round_rate(&row));
-                if best[k]
-                    .as_ref()
-                    .is_none_or(|b| round_rate(&row) > round_rate(b))
-                {
-                    best[k] = Some(row);
-                }
+                runs[k].push(walk_row(ratio, g, method, plan.budget, plan.seed));
             }
         }
-        for (row, rates) in best.into_iter().zip(rates) {
-            let mut row = row.expect("at least one round");
-            row.round_rates = rates;
+        for runs in runs {
+            let round_rates: Vec<f64> = runs.iter().map(round_rate).collect();
+            let mut row = runs
+                .into_iter()
+                .max_by(|a, b| round_rate(a).total_cmp(&round_rate(b)))
+                .expect("at least one round");
+            row.round_rates = round_rates;
             rows.push(row);
         }
     }

@@ -342,7 +342,10 @@ fn distance4(n: &Node4, p: &[f32x4; 3], bound: f32) -> (f32x4, u32) {
 
 /// The mask of the valid lanes of a node whose box is within squared distance `r2` of
 /// `p`: the squared distances of [`distance4`] to the bit, from the point clamped to each
-/// box (`p − clamp(p)` is `±` the same difference, so the same squares).
+/// box (`p − clamp(p)` is `±` the same difference, so the same squares). The ball query's
+/// own form: the ball query through `distance4` rewritten this way ran 1 % more
+/// instructions and 1–4 % slower (5 of 5 alternated rounds), and the closest-point query
+/// gained nothing in wall clock from the clamp form.
 #[inline(always)]
 fn reach4(n: &Node4, p: &[f32x4; 3], r2: f32x4) -> u32 {
     let dx = p[0].fast_max(n.min_x).fast_min(n.max_x) - p[0];
