@@ -14,12 +14,11 @@ use indicatif::ProgressBar;
 use sss_kernel::geometry::HalfSpace;
 use sss_kernel::hybrid::SourcePlacement;
 use sss_kernel::rng::stream;
-use sss_kernel::walk::{photon_walk, Absorption, Method, Outcome, WalkConfig};
+use sss_kernel::walk::{photon_walk, Absorption, Method, Outcome, PathStart, WalkConfig};
 use sss_kernel::{Medium, MediumError};
 
 use crate::parallel::{chunk_range, Merge, Runner};
 use crate::stats::mean_and_stderr;
-use sss_kernel::walk::PathStart;
 
 /// The paper's σs/σa grid of Fig. 6a.
 pub const PAPER_RATIOS: [f64; 9] = [1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0, 3000.0, 10000.0];
