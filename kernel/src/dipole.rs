@@ -12,8 +12,9 @@
 //! * the [`Dipole`] of a medium: `R_d(r) = α' · pair(ℓ', ℓ' + 4AD)`.
 //!
 //! The radial profile is sampled exactly: pick a term with probability ∝ e^(−σtr z), then
-//! invert its CDF in the log domain with the Wright omega function
-//! ([`crate::lambert_w::wright_omega`]), so that no σtr·z can overflow.
+//! invert its CDF with Lambert's W ([`crate::lambert_w::lambert_w0`]) where its argument
+//! is a normal f64, and in the log domain with the Wright omega function
+//! ([`crate::lambert_w::wright_omega`]) where it is not, so that no σtr·z can overflow.
 //!
 //! ## Totality
 //! The functions are fuzzed, so each is total. Lengths and σtr outside their domain are
@@ -30,7 +31,7 @@
 
 use core::f64::consts::PI;
 
-use crate::lambert_w::wright_omega;
+use crate::lambert_w::{lambert_w0, wright_omega};
 use crate::medium::Medium;
 
 /// 1 / (4π).
@@ -52,6 +53,9 @@ const NEWTON_STEPS: usize = 1;
 /// Above this optical depth a = σtr z, 1 + 1/a rounds to 1 and the inverse CDF has the
 /// closed form σtr (d − z) = −ln u (the log1p term is below 1e−16 of it).
 const DEEP_OPTICAL_DEPTH: f64 = 1e17;
+/// Up to this optical depth a = σtr z, the sampler's W₀ argument (a/u)·e^a is formed
+/// directly (a·e^a stays below 1e307).
+const DIRECT_OPTICAL_DEPTH: f64 = 700.0;
 
 /// A length or coefficient mapped into [0, 1e300]: NaN → 0, −x → x, +∞ → 1e300.
 fn clean_length(x: f64) -> f64 {
@@ -258,15 +262,17 @@ fn source_area_density(s: f64, z: f64, r: f64) -> f64 {
 /// (SPEC §5). With a uniform ξ ∈ [0, 1), pass u = 1 − ξ.
 ///
 /// Method: with a = σtr z, the optical excess t = σtr (d − z) solves
-/// `t + ln(1 + t/a) = −ln u`. A Wright omega gives the guess σtr d = ω(c) with
-/// c = ln(σtr z/u) + σtr z, the log-domain form of SPEC's Lambert W, which cannot
-/// overflow. Where that guess may be more than 16 ulp off (σtr d − a cancels when t is
-/// small against a, and the rounding of c shows when |c| is large), one Newton step on
-/// the equation in t, whose residual has no cancellation when t ≪ a, restores it. Either
-/// way r is within 4e−15 (relative) of the exact inverse (measured against a two-step
-/// Newton on 400 000 random cases: at most 2.4e−15). σtr z > 1e17 starts Newton from
-/// t = −ln u; σtr z = 0 (σtr = 0) is the closed form d = z/u. Finally
-/// r = sqrt((d − z)(d + z)).
+/// `t + ln(1 + t/a) = −ln u`. Lambert's W gives the guess σtr d = W₀(x) with
+/// x = (a/u)·e^a (SPEC §5), formed directly where it is a normal f64 (a ≤ 700): no
+/// logarithm, and x carries at most 2 ulp. Elsewhere the guess is the log-domain form
+/// σtr d = ω(c), c = ln(a/u) + a, which cannot overflow, and c carries about |c| ulp.
+/// Where the guess may be more than 16 ulp off (σtr d − a cancels when t is small against
+/// a), one Newton step on the equation in t, whose residual has no cancellation when
+/// t ≪ a, restores it. Either way r is within 4e−15 (relative) of the exact inverse
+/// (measured against mpmath on 400 000 random cases, σtr z from 1e−8 to 1e16 and u down
+/// to 1e−300: at most 9.2e−16; the log-domain guess everywhere gave 2.0e−15).
+/// σtr z > 1e17 starts Newton from t = −ln u; σtr z = 0 (σtr = 0) is the closed form
+/// d = z/u. Finally r = sqrt((d − z)(d + z)).
 ///
 /// u = 1 (and u > 1, and NaN) gives r = 0; u ≤ 0 is treated as the smallest positive
 /// normal f64 (a far but finite radius). z = 0 (a point mass) gives r = 0. The result
@@ -292,24 +298,37 @@ pub fn sample_source_radius(sigma_tr: f64, z: f64, u: f64) -> f64 {
         z * ((1.0 - u) / u)
     } else {
         // The optical excess τ = σtr (d − z) solves h(τ) = τ + log1p(τ/a) − L = 0 with
-        // L = −ln u. Its guess is σtr d = ω(c), c = ln a + a + L = ln(a/u) + a: one log
-        // where a/u is a normal f64.
+        // L = −ln u. Its guess is σtr d = W₀(x), x = (a/u)·e^a (SPEC §5), taken directly
+        // where x is a normal f64: no logarithm, and x carries at most 2 ulp of rounding
+        // (e^a, the product and the quotient). Elsewhere (a > 700, or a/u out of range)
+        // it is ω(c) with c = ln a + a + L = ln(a/u) + a, in the log domain, which cannot
+        // overflow; c carries about |c| ulp.
         let guess = if a > DEEP_OPTICAL_DEPTH {
             None
         } else {
-            let a_over_u = a / u;
-            let log_a_over_u = if a_over_u.is_finite() && a_over_u >= f64::MIN_POSITIVE {
-                libm::log(a_over_u)
+            let x = if a <= DIRECT_OPTICAL_DEPTH {
+                a * libm::exp(a) / u
             } else {
-                libm::log(a) - libm::log(u)
+                f64::INFINITY
             };
-            let c = log_a_over_u + a;
-            let tau = wright_omega(c) - a;
-            // ω carries c's rounding, about |c| ulp relative, besides its own 2.4 ulp;
-            // y − a = τ multiplies that by y/τ = (a + τ)/τ. Within 16 ulp is enough (the
-            // radius is within 4e−15), so the guess is kept when (|c| + 2.5)(a + τ) ≤ 16 τ
+            let (y, rounding) = if x.is_finite() && x >= f64::MIN_POSITIVE {
+                (lambert_w0(x), 2.0)
+            } else {
+                let a_over_u = a / u;
+                let log_a_over_u = if a_over_u.is_finite() && a_over_u >= f64::MIN_POSITIVE {
+                    libm::log(a_over_u)
+                } else {
+                    libm::log(a) - libm::log(u)
+                };
+                let c = log_a_over_u + a;
+                (wright_omega(c), c.abs())
+            };
+            let tau = y - a;
+            // y carries the rounding of its argument, besides its own 2.4 ulp; y − a = τ
+            // multiplies that by y/τ = (a + τ)/τ. Within 16 ulp is enough (the radius is
+            // within 4e−15), so the guess is kept when (rounding + 2.5)(a + τ) ≤ 16 τ
             // (which needs τ > 0).
-            if (c.abs() + 2.5) * (a + tau) <= 16.0 * tau {
+            if (rounding + 2.5) * (a + tau) <= 16.0 * tau {
                 return finish_radius(tau / s, z);
             }
             Some(tau)

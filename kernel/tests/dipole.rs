@@ -572,14 +572,21 @@ const OMEGA_REFERENCE: [(f64, f64); 25] = [
 ];
 
 /// (x, W₀(x)) from mpmath 1.3 at 50 digits.
-const W0_REFERENCE: [(f64, f64); 10] = [
+const W0_REFERENCE: [(f64, f64); 16] = [
     (1e-300, 1e-300),
     (1e-20, 1e-20),
     (1e-5, 9.999900001499974e-06),
     (0.5, 0.35173371124919584),
     (1.0, 0.567_143_290_409_783_8), // 0.56714329040978387...
+    (2.7, 0.996_628_734_265_477_5),
     (core::f64::consts::E, 1.0),
+    // The second rational guess, (e, 64], and its upper end.
+    (3.0, 1.049_908_894_964_04),
     (10.0, 1.7455280027406994),
+    (20.0, 2.205_003_278_024_06),
+    (50.0, 2.860_890_177_982_211),
+    (64.0, 3.045_287_702_937_726),
+    (64.5, 3.051_147_480_742_383),
     (1e5, 9.284571428622108),
     (1e100, 224.8431064451185),
     (1e300, 684.2472086297608),
@@ -611,6 +618,31 @@ fn wright_omega_matches_references() {
         );
     }
     println!("worst omega / W0 vs reference {worst} ulp");
+}
+
+/// W₀ takes three routes (a rational guess on [0, e], another on (e, 64], ω(ln x) above):
+/// on a dense grid across both seams it must agree with ω(ln x), which takes the others,
+/// and stay monotone.
+#[test]
+fn lambert_w0_routes_agree_across_their_seams() {
+    let mut worst = 0.0f64;
+    let mut prev = 0.0;
+    for i in 0..=40_000 {
+        let x = libm::exp(-5.0 + 10.0 * f64::from(i) / 40_000.0); // [e^−5, e^5], 148 > 64
+        let w = lambert_w0(x);
+        let via_omega = wright_omega(libm::log(x));
+        // ω(ln x) carries the rounding of ln x, |ln x|·2⁻⁵³ absolute, over 1 + ω.
+        let allowed = 2.0 * OMEGA_ULPS + libm::log(x).abs() / (1.0 + w);
+        let e = ulps(w, via_omega);
+        worst = worst.max(e);
+        assert!(
+            e <= allowed,
+            "W0({x}) = {w:e}, omega(ln x) = {via_omega:e} ({e} ulp)"
+        );
+        assert!(w >= prev, "W0 not monotone at {x}");
+        prev = w;
+    }
+    println!("worst W0 vs omega(ln x) {worst} ulp");
 }
 
 #[test]
