@@ -8,7 +8,9 @@ use sss_harness::cli::shadow::shadow_scene;
 use sss_harness::cli::wedge::wedge_scene;
 use sss_harness::experiment::events::ratio_medium;
 use sss_harness::output::exr::read_exr;
-use sss_harness::render::{render, render_pass, Pool, RenderMethod, RenderSettings, Stop};
+use sss_harness::render::{
+    add_pass, render, render_pass, Film, FoldError, Pool, RenderMethod, RenderSettings, Stop,
+};
 use sss_kernel::hybrid::SourcePlacement;
 
 fn settings(method: RenderMethod, spp: u32) -> RenderSettings {
@@ -89,6 +91,49 @@ fn passes_rendered_apart_fold_to_the_same_film_in_any_order() {
     assert!(
         folded.fold(&parts[0]).is_err(),
         "a pass folded twice is refused"
+    );
+}
+
+#[test]
+fn passes_added_in_place_give_the_folded_film_and_refuse_a_mismatch() {
+    let medium = ratio_medium(100.0, 0.0, 1.0).unwrap();
+    let scene = shadow_scene(
+        medium,
+        (16, 4),
+        settings(RenderMethod::MonteCarlo, 20),
+        45.0,
+        5.0,
+    )
+    .unwrap();
+    let bar = ProgressBar::hidden();
+    let mut folded = render_pass(&scene, 0, &bar);
+    for pass in 1..3 {
+        folded.fold(&render_pass(&scene, pass, &bar)).unwrap();
+    }
+    let (camera, s) = (&scene.camera, &scene.settings);
+    let mut film = Film::new(camera.width, camera.height, s.spp, s.seed);
+    let pool = Pool::new(Some(2)).unwrap();
+    for pass in [2, 0, 1] {
+        pool.install(|| add_pass(&mut film, &scene, pass, &bar))
+            .unwrap();
+    }
+    assert_eq!(film, folded);
+    assert!(film.pixels.iter().any(|p| p.value[0] > 0), "black");
+    let before = film.clone();
+    assert_eq!(
+        add_pass(&mut film, &scene, 1, &bar),
+        Err(FoldError::Overlap(1))
+    );
+    assert_eq!(film, before, "a refused pass leaves the film unchanged");
+    let mut other = Film::new(camera.width + 1, camera.height, s.spp, s.seed);
+    assert_eq!(
+        add_pass(&mut other, &scene, 0, &bar),
+        Err(FoldError::Resolution)
+    );
+    let mut reseeded = Film::new(camera.width, camera.height, s.spp, s.seed + 1);
+    assert_eq!(
+        add_pass(&mut reseeded, &scene, 0, &bar),
+        Err(FoldError::Render)
     );
 }
 

@@ -38,7 +38,7 @@ use rayon::prelude::*;
 use sss_kernel::hybrid::SourcePlacement;
 
 pub use camera::{Camera, Projection};
-pub use film::{Film, PASS_SPP};
+pub use film::{Film, FoldError, PASS_SPP};
 pub use geometry::{Geometry, SceneSurface};
 pub use light::{Gloss, Light, Lights, Occluder, ShadowRays, ShadowRoulette};
 pub use material::Material;
@@ -269,9 +269,43 @@ pub fn render_pass(scene: &Scene, pass: u32, progress: &ProgressBar) -> Film {
     let camera = &scene.camera;
     let settings = &scene.settings;
     let mut film = Film::new(camera.width, camera.height, settings.spp, settings.seed);
+    // A new film of the scene's own size, holding no pass: cannot fail.
+    let _ = add_pass(&mut film, scene, pass, progress);
+    film
+}
+
+/// Renders pass `pass` of `scene` and adds it to `film` in place, in parallel over rows on
+/// the current rayon pool; `progress` advances by one per pixel sample.
+///
+/// The same film as [`Film::fold`] of [`render_pass`] (the sums are fixed-point integers,
+/// so adding the samples one by one or as a pass gives the same bits, as long as no sum
+/// saturates at 2⁶³ in radiance), without a second film of the whole image to fill and
+/// fold on one thread (16.8 MB at 256², which took about 4 % of a render's time serially
+/// and so held back its parallel scaling).
+///
+/// # Errors
+/// The film is not of this scene's render (resolution, spp or seed) or already holds
+/// the pass; the film is then unchanged.
+pub fn add_pass(
+    film: &mut Film,
+    scene: &Scene,
+    pass: u32,
+    progress: &ProgressBar,
+) -> Result<(), FoldError> {
+    let camera = &scene.camera;
+    let settings = &scene.settings;
+    if (film.width, film.height) != (camera.width, camera.height) {
+        return Err(FoldError::Resolution);
+    }
+    if (film.spp, film.seed) != (settings.spp, settings.seed) {
+        return Err(FoldError::Render);
+    }
+    if film.passes.contains(&pass) {
+        return Err(FoldError::Overlap(pass));
+    }
     let samples = pass_samples(settings.spp, pass);
     if samples.is_empty() {
-        return film;
+        return Ok(());
     }
     film.passes.insert(pass);
     let width = camera.width as usize;
@@ -296,10 +330,10 @@ pub fn render_pass(scene: &Scene, pass: u32, progress: &ProgressBar) -> Film {
             }
             progress.inc(per_row);
         });
-    film
+    Ok(())
 }
 
-/// Renders every pass of `scene` in order on `pool`, folding each into the film, and
+/// Renders every pass of `scene` in order on `pool`, adding each to the film, and
 /// stops early if `stop` asks: it is checked after each pass, so at least one pass is
 /// always rendered.
 #[must_use]
@@ -311,9 +345,8 @@ pub fn render(scene: &Scene, pool: &Pool, progress: &ProgressBar, stop: &Stop) -
     let passes = pass_count(settings.spp);
     let mut stopped = false;
     for pass in 0..passes {
-        let part = pool.install(|| render_pass(scene, pass, progress));
-        // Same render, disjoint passes: cannot fail.
-        let _ = film.fold(&part);
+        // This render's own film, each pass once: cannot fail.
+        let _ = pool.install(|| add_pass(&mut film, scene, pass, progress));
         if pass + 1 < passes && stop.requested() {
             stopped = true;
             break;

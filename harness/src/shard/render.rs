@@ -58,7 +58,7 @@ use super::format::{
 };
 use super::{ShardError, ShardSpec};
 use crate::render::film::{pass_count, Film, PixelSums};
-use crate::render::{progress_bar, render_pass, Pool, RenderMethod, Scene, SceneSurface, PASS_SPP};
+use crate::render::{add_pass, progress_bar, Pool, RenderMethod, Scene, SceneSurface, PASS_SPP};
 
 /// The `kind` of render partials.
 pub const KIND: &str = "render";
@@ -347,9 +347,8 @@ pub fn write_partial(
     );
     for pass in header.chunks.range() {
         let pass = u32::try_from(pass).unwrap_or(u32::MAX);
-        let part = pool.install(|| render_pass(scene, pass, &bar));
-        film.fold(&part)
-            .map_err(|e| ShardError::Io(format!("internal error: cannot fold pass {pass}: {e}")))?;
+        pool.install(|| add_pass(&mut film, scene, pass, &bar))
+            .map_err(|e| ShardError::Io(format!("internal error: cannot add pass {pass}: {e}")))?;
     }
     bar.finish_and_clear();
     if header.payload.records == 1 {
