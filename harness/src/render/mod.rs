@@ -13,7 +13,8 @@
 //!
 //! [`render`] renders the passes in order on a rayon pool, parallel over rows, with a
 //! progress bar and an optional stop (Ctrl-C or a time budget) checked between passes;
-//! [`render_pass`] renders one pass, the unit a sharded render distributes.
+//! [`add_pass`] renders one pass into a film in place, the unit a sharded render
+//! distributes, and [`render_pass`] renders one into a film of its own.
 
 // NaN handling is deliberate: `!(x > 0.0)` is true for NaN, which is the point.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -279,9 +280,9 @@ pub fn render_pass(scene: &Scene, pass: u32, progress: &ProgressBar) -> Film {
 ///
 /// The same film as [`Film::fold`] of [`render_pass`] (the sums are fixed-point integers,
 /// so adding the samples one by one or as a pass gives the same bits, as long as no sum
-/// saturates at 2⁶³ in radiance), without a second film of the whole image to fill and
-/// fold on one thread (16.8 MB at 256², which took about 4 % of a render's time serially
-/// and so held back its parallel scaling).
+/// saturates at 2⁶³ in radiance), without a second film of the whole image (16.8 MB at
+/// 256²) to allocate, fault in and fold on one thread each pass. That cost 7 % of a
+/// one-thread render at 256² × 64 spp, and 13 % of a two-thread one at 192² × 32 spp.
 ///
 /// # Errors
 /// The film is not of this scene's render (resolution, spp or seed) or already holds

@@ -4,7 +4,7 @@
 //! A render of `spp` samples per pixel has `P = ⌈spp / 8⌉` passes of [`PASS_SPP`] samples
 //! per pixel ([`crate::render::film`]); the passes are the run's chunks, and shard `I` of
 //! `N` renders passes `⌊I·P/N⌋ .. ⌊(I+1)·P/N⌋` ([`ShardSpec::chunks`]) of the whole image
-//! with [`render_pass`], the unit the unsharded [`render`](crate::render::render) loops
+//! with [`add_pass`], the unit the unsharded [`render`](crate::render::render) loops
 //! over. Passes rather than tiles because:
 //! * every shard's work is a full-resolution film of the same shape, so a shard is the
 //!   unsharded render with fewer passes, a merge is a sum of equal-shaped films, and no
