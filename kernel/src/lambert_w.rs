@@ -105,7 +105,7 @@ pub fn wright_omega(c: f64) -> f64 {
 
 /// Lambert's W on its principal branch for x ≥ 0: the w ≥ 0 with w·e^w = x.
 ///
-/// Computed as the root of w·e^w = x directly for x ≤ e (a rational guess and one Halley
+/// Computed as the root of w·e^w = x directly for x ≤ 64 (a rational guess and one Halley
 /// step; small x keep their full relative precision, and no logarithm is taken) and as
 /// ω(ln x) (see [`wright_omega`]) above, where ln x cannot overflow. W₀(0) = 0,
 /// W₀(+∞) = +∞; x < 0 (where W₀ is only defined down to −1/e, and not through the log

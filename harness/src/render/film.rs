@@ -266,21 +266,45 @@ impl Film {
         self.passes.len() as u32 == pass_count(self.spp)
     }
 
+    /// Whether passes `passes` of the render (`width` × `height`, `spp`, `seed`) can be
+    /// added to this film: the same render, and none of the passes already in it.
+    ///
+    /// # Errors
+    /// [`FoldError::Resolution`], [`FoldError::Render`] or [`FoldError::Overlap`] with the
+    /// first pass both hold.
+    pub fn accepts(
+        &self,
+        width: u32,
+        height: u32,
+        spp: u32,
+        seed: u64,
+        passes: &BTreeSet<u32>,
+    ) -> Result<(), FoldError> {
+        if (self.width, self.height) != (width, height) {
+            return Err(FoldError::Resolution);
+        }
+        if (self.spp, self.seed) != (spp, seed) {
+            return Err(FoldError::Render);
+        }
+        match self.passes.intersection(passes).next() {
+            Some(&p) => Err(FoldError::Overlap(p)),
+            None => Ok(()),
+        }
+    }
+
     /// Adds another film of the same render (other passes) into this one. Exact, so the
     /// order of folds does not matter (module docs).
     ///
     /// # Errors
     /// [`FoldError`] if the films do not fit together; `self` is then unchanged.
     pub fn fold(&mut self, other: &Film) -> Result<(), FoldError> {
-        if (self.width, self.height) != (other.width, other.height) {
-            return Err(FoldError::Resolution);
-        }
-        if (self.spp, self.seed) != (other.spp, other.seed) {
-            return Err(FoldError::Render);
-        }
-        if let Some(&p) = self.passes.intersection(&other.passes).next() {
-            return Err(FoldError::Overlap(p));
-        }
+        self.accepts(
+            other.width,
+            other.height,
+            other.spp,
+            other.seed,
+            &other.passes,
+        )?;
         for (a, b) in self.pixels.iter_mut().zip(&other.pixels) {
             a.merge(b);
         }

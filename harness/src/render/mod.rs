@@ -30,6 +30,7 @@ pub mod material;
 pub mod mesh_geometry;
 pub mod profile;
 
+use std::collections::BTreeSet;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -295,15 +296,13 @@ pub fn add_pass(
 ) -> Result<(), FoldError> {
     let camera = &scene.camera;
     let settings = &scene.settings;
-    if (film.width, film.height) != (camera.width, camera.height) {
-        return Err(FoldError::Resolution);
-    }
-    if (film.spp, film.seed) != (settings.spp, settings.seed) {
-        return Err(FoldError::Render);
-    }
-    if film.passes.contains(&pass) {
-        return Err(FoldError::Overlap(pass));
-    }
+    film.accepts(
+        camera.width,
+        camera.height,
+        settings.spp,
+        settings.seed,
+        &BTreeSet::from([pass]),
+    )?;
     let samples = pass_samples(settings.spp, pass);
     if samples.is_empty() {
         return Ok(());
