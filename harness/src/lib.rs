@@ -27,7 +27,9 @@
 
 pub mod cli;
 pub mod experiment;
+pub mod ledger;
 pub mod mesh;
+pub mod method;
 pub mod output;
 pub mod parallel;
 pub mod render;

@@ -33,8 +33,8 @@ enum Command {
     Wedge(cli::wedge::WedgeArgs),
     /// Every experiment (E1–E5) with plots, images, JSON and a report.md.
     Figures(cli::figures::FiguresArgs),
-    /// Issue 7's benchmarks: photons/s and events/s on E1 (one thread), hybrid/MC
-    /// ratios, 1 -> N thread scaling, E5 samples/s; markdown tables or JSON.
+    /// Speed benchmarks: photons/s and events/s on E1 (one thread), hybrid/MC ratios,
+    /// 1 -> N thread scaling, E5 samples/s; markdown tables or JSON.
     Bench(cli::bench::BenchArgs),
 }
 

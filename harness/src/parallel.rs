@@ -41,31 +41,27 @@ pub fn chunk_range(photons: u64, chunk: u64) -> Range<u64> {
 /// A tally that can absorb another of the same shape: element-wise sums.
 ///
 /// Floating-point addition is not associative, so the order of merges matters for the
-/// bits; [`Runner::run`] always merges chunk 0, 1, 2, … into an empty tally.
+/// bits; [`Pool::run`] always merges chunk 0, 1, 2, … into an empty tally.
 pub trait Merge {
     /// Adds `other` into `self`.
     fn merge(&mut self, other: &Self);
 }
 
-/// Why a [`Runner`] could not be made.
-#[derive(Debug)]
+/// Why a [`Pool`] could not be made.
+#[derive(Debug, thiserror::Error)]
+#[error("could not start the worker threads: {0}")]
 pub struct PoolError(String);
 
-impl std::fmt::Display for PoolError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "could not start the worker threads: {}", self.0)
-    }
-}
-
-impl std::error::Error for PoolError {}
-
-/// Runs chunks on a rayon pool: a local pool of `threads` threads, or rayon's global pool.
-pub struct Runner {
+/// The harness's one thread pool: a local rayon pool of a given size, or rayon's global
+/// pool (one thread per core). Slab runs, E2 points and benchmarks go through
+/// [`Pool::run`] and [`Pool::run_chunks`] (photons in chunks, folded in chunk order);
+/// renders through [`Pool::install`] (rows of a pass in parallel).
+pub struct Pool {
     pool: Option<rayon::ThreadPool>,
 }
 
-impl Runner {
-    /// A runner on `threads` threads (`None`: rayon's global pool, one thread per core).
+impl Pool {
+    /// A pool of `threads` threads (`None`: rayon's global pool, one thread per core).
     ///
     /// # Errors
     /// [`PoolError`] if the operating system refuses the threads.
@@ -80,6 +76,14 @@ impl Runner {
             ),
         };
         Ok(Self { pool })
+    }
+
+    /// Runs `f` on the pool (rayon's parallel iterators inside it use its threads).
+    pub fn install<T: Send>(&self, f: impl FnOnce() -> T + Send) -> T {
+        match &self.pool {
+            Some(p) => p.install(f),
+            None => f(),
+        }
     }
 
     /// Computes `chunk_tally(k)` for every chunk `k` of `photons` photons in parallel and
@@ -143,17 +147,14 @@ impl Runner {
                 state.drain();
             });
         };
-        match &self.pool {
-            Some(pool) => pool.install(work),
-            None => work(),
-        }
+        self.install(work);
         let state = state.into_inner().unwrap_or_else(PoisonError::into_inner);
         debug_assert!(state.pending.is_empty() && state.next == end);
     }
 }
 
 /// The reduction rule of every run, in one place: start from an empty tally and merge the
-/// chunk tallies into it in increasing chunk index. [`Runner::run`] folds with it as the
+/// chunk tallies into it in increasing chunk index. [`Pool::run`] folds with it as the
 /// chunks finish, and `sss merge` folds the chunk tallies read from partial files with it,
 /// so both give the same bits.
 pub struct InOrderFold<T> {
@@ -267,8 +268,8 @@ mod tests {
         let photons = 300 * CHUNK_PHOTONS + 1;
         let expected: Vec<u64> = (0..chunk_count(photons)).collect();
         for threads in [Some(1), Some(2), Some(3), None] {
-            let runner = Runner::new(threads).unwrap();
-            let got = runner.run(photons, &ProgressBar::hidden(), Sum::default(), |k| {
+            let pool = Pool::new(threads).unwrap();
+            let got = pool.run(photons, &ProgressBar::hidden(), Sum::default(), |k| {
                 Sum(vec![k])
             });
             assert_eq!(got.0, expected, "threads {threads:?}");
@@ -279,9 +280,9 @@ mod tests {
     fn a_sub_range_reaches_the_sink_in_order() {
         let photons = 40 * CHUNK_PHOTONS;
         for threads in [Some(1), Some(2), None] {
-            let runner = Runner::new(threads).unwrap();
+            let pool = Pool::new(threads).unwrap();
             let mut seen = Vec::new();
-            runner.run_chunks(
+            pool.run_chunks(
                 photons,
                 3..29,
                 &ProgressBar::hidden(),
@@ -293,7 +294,7 @@ mod tests {
             let expected: Vec<(u64, u64)> = (3..29).map(|k| (k, k * 10)).collect();
             assert_eq!(seen, expected, "threads {threads:?}");
             let mut none = 0;
-            runner.run_chunks(
+            pool.run_chunks(
                 photons,
                 5..5,
                 &ProgressBar::hidden(),

@@ -18,7 +18,8 @@
 //! SEs estimated from K runs, with a wide margin.
 
 use serde_json::Value;
-use sss_harness::render::{self, Pool, Stop};
+use sss_harness::parallel::Pool;
+use sss_harness::render::{self, Stop};
 use sss_harness::scene::parse_scene;
 
 /// Our independent runs per scene.
@@ -81,7 +82,7 @@ fn ours(scene_file: &str, fx: &Fixture, spp: u32) -> (Vec<f64>, Vec<f64>) {
     let (mut sum, mut sum2) = (vec![0.0; n], vec![0.0; n]);
     for seed in 1..=RUNS {
         let mut scene = base.clone();
-        scene.settings.method = sss_harness::scene::method_from_names("mc", "paper").unwrap();
+        scene.settings.method = sss_harness::method::Method::MonteCarlo;
         scene.settings.spp = spp;
         scene.settings.seed = seed;
         let image = render::render(&scene, &pool, &progress, &Stop::never())

@@ -4,16 +4,18 @@
 mod common;
 
 use indicatif::ProgressBar;
-use sss_harness::cli::shadow::shadow_scene;
-use sss_harness::cli::wedge::wedge_scene;
+use sss_harness::experiment::shadow::shadow_scene;
+use sss_harness::experiment::wedge::wedge_scene;
+use sss_harness::method::Method;
+use sss_harness::parallel::Pool;
 use sss_harness::experiment::events::ratio_medium;
 use sss_harness::output::exr::read_exr;
 use sss_harness::render::{
-    add_pass, render, render_pass, Film, FoldError, Pool, RenderMethod, RenderSettings, Stop,
+    add_pass, render, render_pass, Film, FoldError, RenderSettings, Stop,
 };
 use sss_kernel::hybrid::SourcePlacement;
 
-fn settings(method: RenderMethod, spp: u32) -> RenderSettings {
+fn settings(method: Method, spp: u32) -> RenderSettings {
     RenderSettings {
         method,
         spp,
@@ -27,10 +29,10 @@ fn settings(method: RenderMethod, spp: u32) -> RenderSettings {
 fn films_are_bit_identical_for_one_and_two_threads() {
     let medium = ratio_medium(100.0, 0.0, 1.3).unwrap();
     for method in [
-        RenderMethod::MonteCarlo,
-        RenderMethod::Hybrid(SourcePlacement::Paper),
-        RenderMethod::Hybrid(SourcePlacement::Nearest),
-        RenderMethod::Jensen(Default::default()),
+        Method::MonteCarlo,
+        Method::Hybrid(SourcePlacement::Paper),
+        Method::Hybrid(SourcePlacement::Nearest),
+        Method::Jensen(Default::default()),
     ] {
         // The wedge exercises the probe's two faces, the shadow scene the occluder.
         let scenes = [
@@ -66,7 +68,7 @@ fn passes_rendered_apart_fold_to_the_same_film_in_any_order() {
     let scene = shadow_scene(
         medium,
         (16, 4),
-        settings(RenderMethod::Hybrid(SourcePlacement::Paper), 20),
+        settings(Method::Hybrid(SourcePlacement::Paper), 20),
         45.0,
         5.0,
     )
@@ -100,7 +102,7 @@ fn passes_added_in_place_give_the_folded_film_and_refuse_a_mismatch() {
     let scene = shadow_scene(
         medium,
         (16, 4),
-        settings(RenderMethod::MonteCarlo, 20),
+        settings(Method::MonteCarlo, 20),
         45.0,
         5.0,
     )

@@ -1,18 +1,20 @@
 //! E3 and E4 (SPEC §9) at test size: what the paper reports and what we measure.
 
-use sss_harness::cli::shadow::{jump_columns, shadow_scene};
-use sss_harness::cli::wedge::wedge_scene;
+use sss_harness::experiment::shadow::{jump_columns, shadow_scene};
+use sss_harness::experiment::wedge::wedge_scene;
 use sss_harness::experiment::events::ratio_medium;
-use sss_harness::render::experiment::{agreement, run_methods, MethodRun};
+use sss_harness::experiment::profiles::{agreement, run_methods, MethodRun};
 use sss_harness::render::profile::{jump_at, Profile};
-use sss_harness::render::{Pool, RenderMethod, RenderSettings, SingleScatter};
+use sss_harness::method::{Method, SingleScatter};
+use sss_harness::parallel::Pool;
+use sss_harness::render::RenderSettings;
 use sss_kernel::hybrid::SourcePlacement;
 
-const MC: RenderMethod = RenderMethod::MonteCarlo;
-const PAPER: RenderMethod = RenderMethod::Hybrid(SourcePlacement::Paper);
-const NEAREST: RenderMethod = RenderMethod::Hybrid(SourcePlacement::Nearest);
-const JENSEN: RenderMethod = RenderMethod::Jensen(SingleScatter::Connected);
-const AT_ENTRY: RenderMethod = RenderMethod::Jensen(SingleScatter::AtEntry);
+const MC: Method = Method::MonteCarlo;
+const PAPER: Method = Method::Hybrid(SourcePlacement::Paper);
+const NEAREST: Method = Method::Hybrid(SourcePlacement::Nearest);
+const JENSEN: Method = Method::Jensen(SingleScatter::Connected);
+const AT_ENTRY: Method = Method::Jensen(SingleScatter::AtEntry);
 
 fn settings(spp: u32) -> RenderSettings {
     RenderSettings {
@@ -24,7 +26,7 @@ fn settings(spp: u32) -> RenderSettings {
     }
 }
 
-fn run(runs: &[MethodRun], m: RenderMethod) -> &MethodRun {
+fn run(runs: &[MethodRun], m: Method) -> &MethodRun {
     runs.iter().find(|r| r.method == m).unwrap()
 }
 
@@ -75,9 +77,9 @@ fn e3_shadow_edge() {
     for m in [PAPER, NEAREST] {
         let all = agreement(&run(&runs, m).profile, &mc.profile, &|_, _| true);
         let lit = agreement(&run(&runs, m).profile, &mc.profile, &|x, _| x > 0.5);
-        println!("{}: max |z| {:.1}, within 4 se {:.0} %, largest deviation {:+.1} % at x = {:.2}; lit region {:+.1} % at worst", m.label(), all.max_abs_z, 100.0 * all.within_4_sigma, 100.0 * all.max_rel_dev_signed, all.max_rel_dev_x, 100.0 * lit.max_rel_dev_signed);
-        assert!(lit.max_rel_dev < 0.15, "{}: {lit:?}", m.label());
-        assert!(all.max_rel_dev < 0.40, "{}: {all:?}", m.label());
+        println!("{}: max |z| {:.1}, within 4 se {:.0} %, largest deviation {:+.1} % at x = {:.2}; lit region {:+.1} % at worst", m.name(), all.max_abs_z, 100.0 * all.within_4_sigma, 100.0 * all.max_rel_dev_signed, all.max_rel_dev_x, 100.0 * lit.max_rel_dev_signed);
+        assert!(lit.max_rel_dev < 0.15, "{}: {lit:?}", m.name());
+        assert!(all.max_rel_dev < 0.40, "{}: {all:?}", m.name());
     }
 }
 
@@ -96,7 +98,7 @@ fn e4_wedge() {
         &x_of,
     );
     let mc = &run(&runs, MC).profile;
-    let ratio = |m: RenderMethod, bins: std::ops::Range<usize>| {
+    let ratio = |m: Method, bins: std::ops::Range<usize>| {
         let p = &run(&runs, m).profile;
         let n = bins.len() as f64;
         let a = p.value[bins.clone()].iter().sum::<f64>() / n;
@@ -127,13 +129,13 @@ fn e4_wedge() {
     for m in [PAPER, NEAREST] {
         let a = agreement(&run(&runs, m).profile, mc, &|_, r| r > 0.0);
         let (thin, thin_se) = ratio(m, 0..4);
-        println!("{}: largest relative deviation {:+.1} % at thickness {:.2}; thin end {thin:.3} ± {thin_se:.3}", m.label(), 100.0 * a.max_rel_dev_signed, a.max_rel_dev_x);
+        println!("{}: largest relative deviation {:+.1} % at thickness {:.2}; thin end {thin:.3} ± {thin_se:.3}", m.name(), 100.0 * a.max_rel_dev_signed, a.max_rel_dev_x);
         assert!(
             (thin - 1.0).abs() < 4.0 * thin_se + 0.02,
             "{}: thin end {thin}",
-            m.label()
+            m.name()
         );
-        assert!(a.max_rel_dev < 0.7, "{}: {a:?}", m.label());
+        assert!(a.max_rel_dev < 0.7, "{}: {a:?}", m.name());
     }
     // Fig. 6b: MC's events grow with the thickness; the hybrid's stay below them.
     let ev_mc = &mc.events;

@@ -6,7 +6,8 @@
 
 use sss_harness::mesh::builtin::box_mesh;
 use sss_harness::render::mesh_geometry::MeshGeometry;
-use sss_harness::render::{self, Pool, Scene, Stop};
+use sss_harness::parallel::Pool;
+use sss_harness::render::{self, Scene, Stop};
 use sss_harness::scene::parse_scene;
 use sss_kernel::Vec3;
 
@@ -66,7 +67,7 @@ fn box_mesh_matches_the_half_space_for_mc_and_hybrid() {
     let mut boxed = half.clone();
     boxed.surface = MeshGeometry::new(&mesh).into_scene_surface();
     for method in ["mc", "hybrid"] {
-        let m = sss_harness::scene::method_from_names(method, "paper").unwrap();
+        let m = method.parse::<sss_harness::method::Method>().unwrap();
         let (mut a, mut b) = (half.clone(), boxed.clone());
         a.settings.method = m;
         b.settings.method = m;
@@ -116,7 +117,7 @@ fn bad_mesh_surfaces_give_one_line_errors() {
             "kind = \"halfspace\"",
             &format!("kind = \"mesh\"\n{fields}"),
         );
-        let e = parse_scene("s.toml", &text).unwrap_err();
+        let e = parse_scene("s.toml", &text).unwrap_err().to_string();
         assert!(!e.contains('\n'), "not one line: {e:?}");
         assert!(
             e.contains("s.toml") && e.contains(needle),
@@ -132,6 +133,6 @@ fn bad_mesh_surfaces_give_one_line_errors() {
         "kind = \"halfspace\"",
         &format!("kind = \"mesh\"\npath = {:?}", open.display().to_string()),
     );
-    let e = parse_scene("s.toml", &text).unwrap_err();
+    let e = parse_scene("s.toml", &text).unwrap_err().to_string();
     assert!(!e.contains('\n') && e.contains("open.off"), "{e:?}");
 }

@@ -9,12 +9,13 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::render::{check_exposure, load_reference, out_format, RenderLabels, RenderOutputs};
-use super::slab::{write_outputs, SlabPlan};
+use super::slab::write_outputs;
+use crate::experiment::slab::SlabPlan;
 use super::CliError;
 use crate::output::plot;
 use crate::render::Rendered;
 use crate::shard::set::Coverage;
-use crate::shard::{self, Partial, ShardError};
+use crate::shard::{self, Kind, Partial};
 
 /// Options of `sss merge`.
 #[derive(Clone, Debug, Args)]
@@ -53,15 +54,6 @@ pub struct MergeArgs {
     pub quiet: bool,
 }
 
-impl From<ShardError> for CliError {
-    fn from(e: ShardError) -> Self {
-        match e {
-            ShardError::Refused(m) => Self::Input(m),
-            ShardError::Io(m) => Self::Failure(m),
-        }
-    }
-}
-
 /// `sss merge`.
 ///
 /// # Errors
@@ -69,7 +61,7 @@ impl From<ShardError> for CliError {
 /// [`CliError::Failure`] (exit 1) if a file cannot be read or an output written.
 pub fn run(args: &MergeArgs) -> Result<(), CliError> {
     if let Some(path) = &args.plot {
-        plot::format_of(path).map_err(CliError::Input)?;
+        plot::format_of(path)?;
     }
     if let Some(path) = &args.out {
         out_format(path)?;
@@ -86,14 +78,14 @@ pub fn run(args: &MergeArgs) -> Result<(), CliError> {
     let coverage = shard::set::check(&partials)?;
     let first = &partials[0].header;
     // The kinds this sss merges, each with its own options.
-    let render = match first.kind.as_str() {
-        shard::slab::KIND => false,
-        shard::render::KIND => true,
-        other => {
+    let render = match &first.kind {
+        Kind::Slab => false,
+        Kind::Render => true,
+        Kind::Other(other) => {
             return Err(CliError::Input(format!(
-            "{}: cannot merge partials of kind {other:?}: this sss merges slab and render partials",
-            partials[0].path.display()
-        )))
+                "{}: cannot merge partials of kind {other:?}: this sss merges slab and render partials",
+                partials[0].path.display()
+            )))
         }
     };
     let (kind, theirs, foreign) = if render {
@@ -188,7 +180,7 @@ fn merge_render(
     };
     let labels = RenderLabels {
         scene: merged.run.scene.clone(),
-        method: merged.run.method.clone(),
+        method: merged.run.method.name().to_string(),
         seed: merged.run.seed,
         spp_requested: merged.run.spp,
     };

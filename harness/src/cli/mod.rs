@@ -1,5 +1,6 @@
-//! The subcommands: options (clap), validation, running and printing. One module a
-//! subcommand: [`slab`] (E1) and [`events`] (E2).
+//! The subcommands: each declares its options (clap), validates them, calls one library
+//! function ([`crate::experiment`], [`crate::shard`], [`crate::render`]) and prints. One
+//! module a subcommand.
 //!
 //! Validation happens before any work: every bad value ends the program with exit code 2
 //! and exactly one line on stderr naming the value and what was expected (clap's own
@@ -19,7 +20,14 @@ use std::fmt;
 
 use sss_kernel::{Medium, MediumError};
 
-/// Why a subcommand failed.
+use crate::experiment::ExperimentError;
+use crate::output::OutputError;
+use crate::parallel::PoolError;
+use crate::scene::SceneError;
+use crate::shard::ShardError;
+
+/// Why a subcommand failed: the top of the harness's error types (one per layer, each a
+/// `thiserror` enum), sorted by whose fault it is, which sets the exit code.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum CliError {
     /// A bad option value (exit code 2, like clap's usage errors).
@@ -53,6 +61,48 @@ impl std::error::Error for CliError {}
 impl From<MediumError> for CliError {
     fn from(e: MediumError) -> Self {
         Self::Input(e.to_string())
+    }
+}
+
+impl From<SceneError> for CliError {
+    fn from(e: SceneError) -> Self {
+        Self::Input(e.to_string())
+    }
+}
+
+impl From<OutputError> for CliError {
+    fn from(e: OutputError) -> Self {
+        match e {
+            OutputError::Invalid(m) | OutputError::Read(m) => Self::Input(m),
+            OutputError::Write(m) => Self::Failure(m),
+        }
+    }
+}
+
+impl From<PoolError> for CliError {
+    fn from(e: PoolError) -> Self {
+        Self::Failure(e.to_string())
+    }
+}
+
+impl From<ShardError> for CliError {
+    fn from(e: ShardError) -> Self {
+        match e {
+            ShardError::Refused(m) => Self::Input(m),
+            ShardError::Io(m) => Self::Failure(m),
+        }
+    }
+}
+
+impl From<ExperimentError> for CliError {
+    fn from(e: ExperimentError) -> Self {
+        match e {
+            ExperimentError::Invalid(m) => Self::Input(m),
+            ExperimentError::Medium(e) => e.into(),
+            ExperimentError::Scene(e) => Self::Failure(e.to_string()),
+            ExperimentError::Output(e) => e.into(),
+            ExperimentError::Pool(e) => e.into(),
+        }
     }
 }
 

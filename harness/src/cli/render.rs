@@ -17,40 +17,31 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use clap::{Args, ValueEnum};
+use clap::Args;
 use serde::Serialize;
 
 use super::{check_threads, CliError};
+use crate::method::{placement_parser, Method, Placement, SingleScatter};
+use crate::render::Transport;
+use crate::scene::{shadow_roulette, transport_parser};
 use crate::output::compare::{compare, write_comparison_png, Comparison};
 use crate::output::exr::{read_exr, write_exr};
 use crate::output::image::{auto_exposure, write_png, write_scalar_png, RgbImage};
 use crate::render::film::Component;
-use crate::render::{progress_bar, render, Pool, Rendered, Stop, PASS_SPP};
-use crate::scene::{load_scene, method_from_names};
+use crate::parallel::Pool;
+use crate::render::{progress_bar, render, Rendered, Stop, PASS_SPP};
+use crate::scene::load_scene;
 use crate::shard::render::write_partial;
 use crate::shard::ShardSpec;
 
-/// `--method`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum RenderMethodArg {
-    /// Pure Monte Carlo.
-    Mc,
-    /// The hybrid method (placement from --placement).
-    Hybrid,
-    /// Jensen et al. 2001, S⁽¹⁾ connected per sample point (SPEC §5).
-    Jensen,
-    /// Jensen with S⁽¹⁾'s light taken at the entry point.
-    JensenAtEntry,
-}
-
-/// `--placement`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum PlacementArg {
-    /// The paper's: centred on the entry point.
-    Paper,
-    /// Centred on the surface point nearest the source.
-    Nearest,
-}
+/// The methods that render an image (every one but the dipole's closed form).
+pub const RENDER_METHODS: [Method; 5] = [
+    Method::MonteCarlo,
+    Method::Hybrid(Placement::Paper),
+    Method::Hybrid(Placement::Nearest),
+    Method::Jensen(SingleScatter::Connected),
+    Method::Jensen(SingleScatter::AtEntry),
+];
 
 /// Options of `sss render`.
 #[derive(Clone, Debug, Args)]
@@ -63,10 +54,10 @@ pub struct RenderArgs {
     pub out: Option<PathBuf>,
     /// The subsurface method (default: the scene's, else hybrid).
     #[arg(long, value_enum)]
-    pub method: Option<RenderMethodArg>,
-    /// The hybrid's source placement (default: the scene's, else paper).
-    #[arg(long, value_enum)]
-    pub placement: Option<PlacementArg>,
+    pub method: Option<Method>,
+    /// The hybrid's source placement (default: the method's or the scene's, else paper).
+    #[arg(long, value_parser = placement_parser())]
+    pub placement: Option<Placement>,
     /// Samples per pixel (default: the scene's, else 16).
     #[arg(long, allow_negative_numbers = true)]
     pub spp: Option<u32>,
@@ -83,8 +74,8 @@ pub struct RenderArgs {
     /// Transport of light and paths that meet the medium again: exact (at η = 1: through
     /// the medium, attenuated; paths re-enter) or straight (the medium blocks; exits end)
     /// (default: the scene's, else exact).
-    #[arg(long, value_name = "TRANSPORT")]
-    pub transport: Option<String>,
+    #[arg(long, value_name = "TRANSPORT", value_parser = transport_parser())]
+    pub transport: Option<Transport>,
     /// Worker threads (default: one per core). The image does not depend on it.
     #[arg(long, allow_negative_numbers = true)]
     pub threads: Option<usize>,
@@ -234,7 +225,7 @@ pub fn check_exposure(exposure: Option<f32>) -> Result<(), CliError> {
 /// # Errors
 /// [`CliError::Input`]: unreadable, or another size.
 pub fn load_reference(path: &Path, width: u32, height: u32) -> Result<RgbImage, CliError> {
-    let (image, _) = read_exr(path).map_err(CliError::Input)?;
+    let (image, _) = read_exr(path)?;
     if (image.width, image.height) != (width, height) {
         return Err(CliError::Input(format!(
             "invalid reference {}: it is {}x{}, expected the scene's {width}x{height}",
@@ -265,30 +256,14 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         }
     }
     check_exposure(args.exposure)?;
-    let mut scene = load_scene(&args.scene).map_err(CliError::Input)?;
-    if args.method.is_some() || args.placement.is_some() {
-        let current = scene.settings.method;
-        let method = match args.method {
-            Some(RenderMethodArg::Mc) => "mc",
-            Some(RenderMethodArg::Hybrid) => "hybrid",
-            Some(RenderMethodArg::Jensen) => "jensen",
-            Some(RenderMethodArg::JensenAtEntry) => "jensen-at-entry",
-            None => match current {
-                crate::render::RenderMethod::MonteCarlo => "mc",
-                crate::render::RenderMethod::Hybrid(_) => "hybrid",
-                crate::render::RenderMethod::Jensen(crate::render::SingleScatter::Connected) => {
-                    "jensen"
-                }
-                crate::render::RenderMethod::Jensen(_) => "jensen-at-entry",
-            },
-        };
-        let placement = match (args.placement, current) {
-            (Some(PlacementArg::Nearest), _) => "nearest",
-            (Some(PlacementArg::Paper), _) => "paper",
-            (None, crate::render::RenderMethod::Hybrid(p)) => p.name(),
-            (None, _) => "paper",
-        };
-        scene.settings.method = method_from_names(method, placement).map_err(CliError::Input)?;
+    let mut scene = load_scene(&args.scene)?;
+    if let Some(method) = args.method {
+        scene.settings.method = method
+            .accepted_in("method", &RENDER_METHODS)
+            .map_err(CliError::Input)?;
+    }
+    if let Some(placement) = args.placement {
+        scene.settings.method = scene.settings.method.with_placement(placement);
     }
     if let Some(spp) = args.spp {
         super::at_least_one("spp", u64::from(spp))?;
@@ -301,16 +276,15 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         super::at_least_one("max-events", u64::from(m))?;
         scene.settings.max_events = m;
     }
-    if let Some(t) = &args.transport {
-        scene.settings.transport = crate::scene::transport(t).map_err(CliError::Input)?;
+    if let Some(t) = args.transport {
+        scene.settings.transport = t;
     }
     if let Some(floor) = args.shadow_roulette {
-        scene.settings.shadow_roulette =
-            crate::scene::shadow_roulette(floor).map_err(CliError::Input)?;
+        scene.settings.shadow_roulette = shadow_roulette(floor).map_err(CliError::Input)?;
     }
     if let Some((shard, path)) = partial {
         // No Ctrl-C handler: an interrupted shard ends at once and leaves no partial.
-        let pool = Pool::new(args.threads).map_err(CliError::Failure)?;
+        let pool = Pool::new(args.threads)?;
         let (header, trailer) =
             write_partial(&scene, &args.scene, shard, &path, &pool, args.quiet)?;
         println!(
@@ -347,10 +321,10 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         let _ = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed));
     }
     let stop = Stop::new(Some(flag), args.time_budget);
-    let pool = Pool::new(args.threads).map_err(CliError::Failure)?;
+    let pool = Pool::new(args.threads)?;
     let bar = progress_bar(
         scene.camera.pixels() * u64::from(scene.settings.spp),
-        &scene.settings.method.label(),
+        scene.settings.method.name(),
         args.quiet,
     );
     let rendered = render(&scene, &pool, &bar, &stop);
@@ -367,7 +341,7 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     }
     let labels = RenderLabels {
         scene: scene.name.clone(),
-        method: scene.settings.method.label(),
+        method: scene.settings.method.name().to_string(),
         seed: scene.settings.seed,
         spp_requested: scene.settings.spp,
     };
@@ -447,31 +421,31 @@ pub fn write_outputs(
         .exposure
         .unwrap_or_else(|| auto_exposure(reference.unwrap_or(&image)));
     if exr {
-        write_exr(out, &image, &attrs).map_err(CliError::Failure)?;
+        write_exr(out, &image, &attrs)?;
     } else {
-        write_png(out, &image, exposure).map_err(CliError::Failure)?;
+        write_png(out, &image, exposure)?;
     }
     if outputs.diagnostics {
         let (w, h) = (film.width, film.height);
         let k: Vec<f64> = film.pixels.iter().map(|p| p.k_ud()).collect();
-        write_scalar_png(&sibling(out, "kud", "png"), w, h, &k, 1.0).map_err(CliError::Failure)?;
+        write_scalar_png(&sibling(out, "kud", "png"), w, h, &k, 1.0)?;
         let events: Vec<f64> = film.pixels.iter().map(|p| p.mean_events()).collect();
         let max = events.iter().copied().fold(0.0, f64::max);
         write_scalar_png(&sibling(out, "events", "png"), w, h, &events, max)
-            .map_err(CliError::Failure)?;
+            ?;
         for (name, which) in [
             ("directional", Component::Directional),
             ("diffuse", Component::Diffuse),
         ] {
             let part = RgbImage::new(w, h, film.component(which));
-            write_exr(&sibling(out, name, "exr"), &part, &attrs).map_err(CliError::Failure)?;
+            write_exr(&sibling(out, name, "exr"), &part, &attrs)?;
         }
     }
     let comparison = match reference {
         Some(r) => {
             write_comparison_png(&sibling(out, "compare", "png"), &image, r)
-                .map_err(CliError::Failure)?;
-            Some(compare(&image, r).map_err(CliError::Input)?)
+                ?;
+            Some(compare(&image, r)?)
         }
         None => None,
     };

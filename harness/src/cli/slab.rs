@@ -3,20 +3,18 @@
 //! Carlo, the hybrid method and the Jensen dipole. See [`crate::experiment::slab`] for the
 //! estimators and their conventions.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use clap::{Args, ValueEnum};
-use sss_kernel::hybrid::SourcePlacement;
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+use clap::Args;
 use sss_kernel::Medium;
 
 use super::{at_least_one, check_ratio, check_threads, medium, narrow, CliError};
 use crate::experiment::events::ratio_medium;
-use crate::experiment::slab::{band_ratio, run_slab, Rings, SlabConfig, SlabMethod, SlabResult};
-use crate::output::csv::write_slab_csv;
-use crate::output::json::SlabJson;
-use crate::output::plot;
-use crate::parallel::{progress_bar, Runner};
+use crate::experiment::slab::{self, Rings, SlabConfig, SlabPlan, SlabResult};
+use crate::method::{placement_parser, Method, Placement, UnknownName};
+use crate::output::{plot, write_atomic};
+use crate::parallel::Pool;
 use crate::shard::slab::write_partial;
 use crate::shard::ShardSpec;
 
@@ -27,35 +25,38 @@ pub const MAX_BINS: usize = 100_000;
 /// The range `--dr` accepts, in the medium's length unit.
 pub const DR_RANGE: (f64, f64) = (1e-9, 1e9);
 
-/// Which methods `sss slab` runs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum MethodArg {
-    /// Pure Monte Carlo.
-    Mc,
-    /// The hybrid method (placement from --placement).
-    Hybrid,
-    /// The Jensen dipole (closed form).
-    Dipole,
-    /// All three, in the order mc, hybrid, dipole.
-    All,
-}
+/// `--method`: the methods `sss slab` runs, in output order (`all`: mc, hybrid, dipole).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SlabMethods(pub Vec<Method>);
 
-/// The hybrid's source placement (SPEC §6).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum PlacementArg {
-    /// Centred on the entry point, depth = distance to it (the paper's).
-    Paper,
-    /// Centred on the surface point nearest the source, depth = its depth.
-    Nearest,
-}
+impl std::str::FromStr for SlabMethods {
+    type Err = String;
 
-impl From<PlacementArg> for SourcePlacement {
-    fn from(p: PlacementArg) -> Self {
-        match p {
-            PlacementArg::Paper => Self::Paper,
-            PlacementArg::Nearest => Self::Nearest,
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        if s == "all" {
+            return Ok(Self(vec![Method::MonteCarlo, Method::HYBRID, Method::Dipole]));
+        }
+        let method: Method = s.parse().map_err(|e: UnknownName| e.to_string())?;
+        if slab::accepts(method) {
+            Ok(Self(vec![method]))
+        } else {
+            Err(format!(
+                "invalid method = {method}: expected mc, hybrid, hybrid-paper, hybrid-nearest, dipole or all"
+            ))
         }
     }
+}
+
+fn slab_methods() -> impl clap::builder::TypedValueParser<Value = SlabMethods> {
+    PossibleValuesParser::new([
+        PossibleValue::new("mc").help("Pure Monte Carlo"),
+        PossibleValue::new("hybrid").help("The hybrid method (placement from --placement)"),
+        PossibleValue::new("hybrid-paper").help("The hybrid, the paper's placement"),
+        PossibleValue::new("hybrid-nearest").help("The hybrid, the nearest placement"),
+        PossibleValue::new("dipole").help("The Jensen dipole (closed form)"),
+        PossibleValue::new("all").help("All three, in the order mc, hybrid, dipole"),
+    ])
+    .try_map(|s| s.parse::<SlabMethods>())
 }
 
 /// Options of `sss slab`.
@@ -77,8 +78,8 @@ pub struct SlabArgs {
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub eta: f64,
     /// Which estimator(s) to run.
-    #[arg(long, value_enum, default_value_t = MethodArg::All)]
-    pub method: MethodArg,
+    #[arg(long, value_parser = slab_methods(), default_value = "all")]
+    pub method: SlabMethods,
     /// Photons per Monte Carlo method.
     #[arg(long, default_value_t = 1_000_000, allow_negative_numbers = true)]
     pub photons: u64,
@@ -91,9 +92,9 @@ pub struct SlabArgs {
     /// Number of rings.
     #[arg(long, default_value_t = 200, allow_negative_numbers = true)]
     pub bins: usize,
-    /// The hybrid's source placement.
-    #[arg(long, value_enum, default_value_t = PlacementArg::Paper)]
-    pub placement: PlacementArg,
+    /// The hybrid's source placement (replaces a hybrid method's own; default paper).
+    #[arg(long, value_parser = placement_parser())]
+    pub placement: Option<Placement>,
     /// Worker threads (default: one per core). Results do not depend on it.
     #[arg(long, allow_negative_numbers = true)]
     pub threads: Option<usize>,
@@ -120,15 +121,6 @@ pub struct SlabArgs {
     /// --partial alone: the whole run as shard 0/1).
     #[arg(long, value_name = "FILE")]
     pub partial: Option<PathBuf>,
-}
-
-/// A validated `sss slab` invocation.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SlabPlan {
-    /// What to run on.
-    pub config: SlabConfig,
-    /// The methods, in output order.
-    pub methods: Vec<SlabMethod>,
 }
 
 impl SlabArgs {
@@ -175,15 +167,14 @@ impl SlabArgs {
             )));
         }
         if let Some(path) = &self.plot {
-            plot::format_of(path).map_err(CliError::Input)?;
+            plot::format_of(path)?;
         }
-        let hybrid = SlabMethod::Hybrid(self.placement.into());
-        let methods = match self.method {
-            MethodArg::Mc => vec![SlabMethod::MonteCarlo],
-            MethodArg::Hybrid => vec![hybrid],
-            MethodArg::Dipole => vec![SlabMethod::Dipole],
-            MethodArg::All => vec![SlabMethod::MonteCarlo, hybrid, SlabMethod::Dipole],
-        };
+        let methods = self
+            .method
+            .0
+            .iter()
+            .map(|m| self.placement.map_or(*m, |p| m.with_placement(p)))
+            .collect();
         Ok(SlabPlan {
             config: SlabConfig {
                 medium,
@@ -198,33 +189,6 @@ impl SlabArgs {
             methods,
         })
     }
-}
-
-/// Runs the plan's methods in order, each with its own progress bar.
-///
-/// # Errors
-/// [`CliError::Failure`] if the worker threads cannot start.
-pub fn run_plan(
-    plan: &SlabPlan,
-    threads: Option<usize>,
-    quiet: bool,
-) -> Result<Vec<SlabResult>, CliError> {
-    let runner = Runner::new(threads).map_err(|e| CliError::Failure(e.to_string()))?;
-    Ok(plan
-        .methods
-        .iter()
-        .map(|&method| {
-            let photons = if method == SlabMethod::Dipole {
-                0
-            } else {
-                plan.config.photons
-            };
-            let bar = progress_bar(photons, &method.label(), quiet || photons == 0);
-            let result = run_slab(&plan.config, method, &runner, &bar);
-            bar.finish_and_clear();
-            result
-        })
-        .collect())
 }
 
 impl SlabArgs {
@@ -264,13 +228,13 @@ impl SlabArgs {
 pub fn run(args: &SlabArgs) -> Result<(), CliError> {
     let plan = args.plan()?;
     if let Some((shard, path)) = args.shard_plan()? {
-        let runner = Runner::new(args.threads).map_err(|e| CliError::Failure(e.to_string()))?;
+        let pool = Pool::new(args.threads)?;
         let (header, trailer) = write_partial(
             &plan.config,
             &plan.methods,
             shard,
             &path,
-            &runner,
+            &pool,
             args.quiet,
         )?;
         println!(
@@ -287,7 +251,8 @@ pub fn run(args: &SlabArgs) -> Result<(), CliError> {
         );
         return Ok(());
     }
-    let results = run_plan(&plan, args.threads, args.quiet)?;
+    let pool = Pool::new(args.threads)?;
+    let results = slab::run(&plan, &pool, args.quiet)?;
     write_outputs(
         &plan,
         &results,
@@ -310,159 +275,18 @@ pub fn write_outputs(
     csv: Option<&Path>,
     plot: Option<&Path>,
 ) -> Result<(), CliError> {
-    let medium = &plan.config.medium;
     if json {
-        let text = if plan.methods.len() > 1 {
-            let views: Vec<SlabJson<'_>> =
-                results.iter().map(|r| SlabJson::new(r, medium)).collect();
-            serde_json::to_string(&views)
-        } else {
-            serde_json::to_string(&SlabJson::new(&results[0], medium))
-        }
-        .map_err(|e| CliError::Failure(format!("cannot format the JSON: {e}")))?;
+        let text = slab::json(plan, results)
+            .map_err(|e| CliError::Failure(format!("cannot format the JSON: {e}")))?;
         println!("{text}");
     } else {
-        print!("{}", table(plan, results));
+        print!("{}", slab::table(plan, results));
     }
     if let Some(path) = csv {
-        write_slab_csv(path, results).map_err(CliError::Failure)?;
+        write_atomic(path, slab::csv(results).as_bytes())?;
     }
     if let Some(path) = plot {
-        let figure = plot::slab_figure(results, &medium_summary(medium));
-        plot::save(path, &figure).map_err(CliError::Failure)?;
+        plot::save(path, &slab::figure(results))?;
     }
     Ok(())
-}
-
-/// `sigma_s/sigma_a = 100, g = 0, eta = 1`.
-fn medium_summary(medium: &Medium) -> String {
-    let ratio = if medium.sigma_a() > 0.0 {
-        format!(
-            "{:.4}",
-            f64::from(medium.sigma_s()) / f64::from(medium.sigma_a())
-        )
-        .trim_end_matches('0')
-        .trim_end_matches('.')
-        .to_string()
-    } else {
-        "inf".to_string()
-    };
-    format!(
-        "sigma_s/sigma_a = {ratio}, g = {}, eta = {}",
-        medium.g(),
-        medium.eta()
-    )
-}
-
-/// The readable report: medium, totals per method, R at a few radii, and, when Monte
-/// Carlo ran, every other method's ratio to it in the acceptance bands.
-#[must_use]
-pub fn table(plan: &SlabPlan, results: &[SlabResult]) -> String {
-    let c = &plan.config;
-    let m = &c.medium;
-    let mfp = f64::from(m.transport_mfp());
-    let mut out = String::new();
-    let _ = writeln!(
-        out,
-        "E1 semi-infinite medium, pencil beam at normal incidence: sigma_s = {}, sigma_a = {}, g = {}, eta = {} (l' = {mfp:.6})",
-        m.sigma_s(),
-        m.sigma_a(),
-        m.g(),
-        m.eta()
-    );
-    let _ = writeln!(
-        out,
-        "{} photons per Monte Carlo method, seed {}, {} rings of width {}; R per unit area per incident photon",
-        c.photons, c.seed, c.rings.bins, c.rings.dr
-    );
-    let w = 22;
-    let _ = write!(out, "\n{:<16}", "");
-    for r in results {
-        let _ = write!(out, "{:>w$}", r.method.label());
-    }
-    out.push('\n');
-    let row = |out: &mut String, name: &str, f: &dyn Fn(&SlabResult) -> String| {
-        let _ = write!(out, "{name:<16}");
-        for r in results {
-            let _ = write!(out, "{:>w$}", f(r));
-        }
-        out.push('\n');
-    };
-    row(&mut out, "rd_total", &|r| {
-        if r.rd_total_stderr > 0.0 {
-            format!("{:.5} ± {:.5}", r.rd_total, r.rd_total_stderr)
-        } else {
-            format!("{:.5}", r.rd_total)
-        }
-    });
-    row(&mut out, "specular", &|r| format!("{:.5}", r.specular));
-    row(&mut out, "mean events", &|r| {
-        format!("{:.2}", r.mean_events)
-    });
-    row(&mut out, "truncated", &|r| r.truncated.to_string());
-    row(&mut out, "seconds", &|r| format!("{:.2}", r.seconds));
-
-    let _ = write!(out, "\n{:<16}", "R(r) at r =");
-    out.push('\n');
-    let mut shown: Vec<usize> = Vec::new();
-    for k in [0.0, 0.25, 0.5, 1.0, 2.0, 3.0, 5.0, 10.0, 15.0] {
-        if let Some(i) = c.rings.index(k * mfp) {
-            if !shown.contains(&i) {
-                shown.push(i);
-            }
-        }
-    }
-    for i in shown {
-        let _ = write!(out, "{:<16}", format!("{:.3}", c.rings.centre(i)));
-        for r in results {
-            let cell = if r.stderr[i] > 0.0 {
-                format!("{:.4e} ± {:.1e}", r.values[i], r.stderr[i])
-            } else {
-                format!("{:.4e}", r.values[i])
-            };
-            let _ = write!(out, "{cell:>w$}");
-        }
-        out.push('\n');
-    }
-
-    if let Some(mc) = results.iter().find(|r| r.method == SlabMethod::MonteCarlo) {
-        let others: Vec<&SlabResult> = results
-            .iter()
-            .filter(|r| r.method != SlabMethod::MonteCarlo)
-            .collect();
-        if !others.is_empty() {
-            let _ = writeln!(out, "\nratio to mc, ring averages pooled in bands of l':");
-            let _ = write!(out, "{:<16}", "band");
-            for r in &others {
-                let _ = write!(out, "{:>w$}", r.method.label());
-            }
-            out.push('\n');
-            for (b, band) in mc.bands.iter().enumerate() {
-                let _ = write!(
-                    out,
-                    "{:<16}",
-                    format!("[{:.1}, {:.1})", band.from / mfp, band.to / mfp)
-                );
-                for r in &others {
-                    let cell = match band_ratio(&r.bands[b], band) {
-                        Some((ratio, se)) => format!("{ratio:.4} ± {se:.4}"),
-                        None => "-".to_string(),
-                    };
-                    let _ = write!(out, "{cell:>w$}");
-                }
-                out.push('\n');
-            }
-            let _ = write!(out, "{:<16}", "rd_total");
-            for r in &others {
-                let cell = if mc.rd_total > 0.0 {
-                    format!("{:.4}", r.rd_total / mc.rd_total)
-                } else {
-                    "-".to_string()
-                };
-                let _ = write!(out, "{cell:>w$}");
-            }
-            out.push('\n');
-        }
-    }
-    out
 }

@@ -1,38 +1,13 @@
-//! `sss wedge`: E4, light transmitted through a wedge of medium (the paper's Fig. 5c, 6b
-//! and 8): the profile across the wedge by pure MC, hybrid (both placements) and Jensen
-//! (with S⁽¹⁾ and S_d apart), and the mean number of events against the normalised
-//! thickness.
-//!
-//! **Geometry (Choice).** Lengths in ℓ = 1/σt. The kernel's [`Wedge`] of opening angle Φ
-//! (`--angle`, default 30°): top face z = 0, edge along y at x = 0, thickness x·tan Φ
-//! below the top face. The camera is orthographic, straight down onto the top face; its
-//! image spans x ∈ [0, T/tan Φ] (columns), so the thickness grows linearly from 0 at the
-//! left edge to T (`--max-thickness`, default 6ℓ) at the right. The light is directional,
-//! at normal incidence on the tilted (lower) face with irradiance 1: light on one face,
-//! camera on the other. Profiles are reported against the thickness t and the normalised
-//! thickness t/T.
-//!
-//! The thin and thick ends are the first and last tenth of the field; Jensen's ratio to
-//! MC there is the ratio of the profile means over those bins.
-
-use std::fmt::Write as _;
+//! `sss wedge`: E4, transmission through a wedge ([`crate::experiment::wedge`]).
 
 use clap::Args;
-use serde::Serialize;
-use sss_kernel::geometry::Wedge;
-use sss_kernel::{Medium, Vec3};
 
-use super::shadow::{
-    config, emit, method_reports, profile_series, table, write_images, ExperimentArgs,
-    ExperimentConfig, MethodName, MethodReport,
-};
+use super::shadow::{emit, ExperimentArgs};
 use super::CliError;
-use crate::output::plot::{self, Figure, Mark, Series};
-use crate::render::experiment::{run_methods, MethodRun};
-use crate::render::geometry::SceneSurface;
-use crate::render::{
-    Camera, Gloss, Light, Lights, Material, Pool, Projection, RenderMethod, RenderSettings, Scene,
-};
+use crate::experiment::profiles::write_images;
+use crate::experiment::wedge::{self, wedge_scene, WedgePlan, WEDGE_DEFAULT, WEDGE_METHODS};
+use crate::output::plot;
+use crate::parallel::Pool;
 
 /// Options of `sss wedge`.
 #[derive(Clone, Debug, Args)]
@@ -48,163 +23,6 @@ pub struct WedgeArgs {
     pub common: ExperimentArgs,
 }
 
-/// E4's default size: 128 x 32 pixels at 64 samples per pixel.
-pub const WEDGE_DEFAULT: (u32, u32, u32) = (128, 32, 64);
-
-/// E4's default methods.
-pub const WEDGE_METHODS: [MethodName; 4] = [
-    MethodName::Mc,
-    MethodName::HybridPaper,
-    MethodName::HybridNearest,
-    MethodName::Jensen,
-];
-
-/// The E4 scene (module docs).
-///
-/// # Errors
-/// A one-line message for an angle or thickness outside its range.
-pub fn wedge_scene(
-    medium: Medium,
-    resolution: (u32, u32),
-    settings: RenderSettings,
-    angle_deg: f64,
-    max_thickness: f64,
-) -> Result<Scene, String> {
-    if !(angle_deg.is_finite() && angle_deg > 0.0 && angle_deg < 90.0) {
-        return Err(format!(
-            "invalid angle = {angle_deg}: expected degrees strictly between 0 and 90"
-        ));
-    }
-    if !(max_thickness.is_finite() && max_thickness > 0.0 && max_thickness <= 1e6) {
-        return Err(format!(
-            "invalid max-thickness = {max_thickness}: expected a length > 0 (in mean free paths)"
-        ));
-    }
-    let phi = angle_deg.to_radians();
-    let wedge = Wedge::new(phi as f32).map_err(|e| e.to_string())?;
-    let field = max_thickness / phi.tan();
-    let camera = Camera::new(
-        Vec3::new((field / 2.0) as f32, 0.0, 10.0),
-        Vec3::NEG_Z,
-        Vec3::Y,
-        Projection::Orthographic {
-            width: field as f32,
-        },
-        resolution.0,
-        resolution.1,
-    )
-    .ok_or("the camera frame is degenerate")?;
-    Ok(Scene {
-        name: "wedge".to_string(),
-        camera,
-        lights: Lights {
-            lights: vec![Light::Directional {
-                direction: Vec3::new(phi.sin() as f32, 0.0, phi.cos() as f32),
-                irradiance: [1.0; 3],
-            }],
-            occluders: vec![],
-        },
-        surface: SceneSurface::Wedge(wedge),
-        material: Material::grey(medium, Gloss::default()),
-        settings,
-    })
-}
-
-/// Jensen's (or any method's) ratio to MC at the two ends of the wedge.
-#[derive(Clone, Debug, Serialize)]
-pub struct EndRatios {
-    /// The method.
-    pub method: String,
-    /// mean(method) / mean(MC) over the thinnest tenth of the field.
-    pub thin_end: f64,
-    /// Its standard error.
-    pub thin_end_stderr: f64,
-    /// mean(method) / mean(MC) over the thickest tenth.
-    pub thick_end: f64,
-    /// Its standard error.
-    pub thick_end_stderr: f64,
-}
-
-/// What `sss wedge` measured.
-#[derive(Clone, Debug, Serialize)]
-pub struct WedgeReport {
-    /// "E4".
-    pub experiment: &'static str,
-    /// The setup.
-    pub config: ExperimentConfig,
-    /// Per method (profile x = thickness in ℓ).
-    pub methods: Vec<MethodReport>,
-    /// Each method's ratio to MC at the thin and thick ends.
-    pub ends: Vec<EndRatios>,
-}
-
-/// The ratio of the means of `a` and `b` over `range` of the columns, with its error.
-fn end_ratio(
-    a: &crate::render::profile::Profile,
-    b: &crate::render::profile::Profile,
-    range: std::ops::Range<usize>,
-) -> (f64, f64) {
-    let n = range.len().max(1) as f64;
-    let ma = a.value[range.clone()].iter().sum::<f64>() / n;
-    let mb = b.value[range.clone()].iter().sum::<f64>() / n;
-    let sa = a.stderr[range.clone()]
-        .iter()
-        .map(|s| s * s)
-        .sum::<f64>()
-        .sqrt()
-        / n;
-    let sb = b.stderr[range].iter().map(|s| s * s).sum::<f64>().sqrt() / n;
-    if mb > 0.0 && ma > 0.0 {
-        let ratio = ma / mb;
-        (
-            ratio,
-            ratio * ((sa / ma).powi(2) + (sb / mb).powi(2)).sqrt(),
-        )
-    } else {
-        (f64::NAN, f64::NAN)
-    }
-}
-
-/// The E4 report from the runs.
-#[must_use]
-pub fn wedge_report(
-    plan: &super::shadow::ExperimentPlan,
-    seed: u64,
-    args: &WedgeArgs,
-    runs: &[MethodRun],
-) -> WedgeReport {
-    let methods = method_reports(runs, &|_, mc| mc > 0.0);
-    let mut ends = Vec::new();
-    if let Some(mc) = runs.iter().find(|r| r.method == RenderMethod::MonteCarlo) {
-        let w = mc.columns.x.len();
-        let tenth = (w / 10).max(1);
-        for run in runs.iter().filter(|r| r.method != RenderMethod::MonteCarlo) {
-            let (thin, thin_se) = end_ratio(&run.columns, &mc.columns, 0..tenth);
-            let (thick, thick_se) = end_ratio(&run.columns, &mc.columns, w - tenth..w);
-            ends.push(EndRatios {
-                method: run.method.label(),
-                thin_end: thin,
-                thin_end_stderr: thin_se,
-                thick_end: thick,
-                thick_end_stderr: thick_se,
-            });
-        }
-    }
-    WedgeReport {
-        experiment: "E4",
-        config: config(
-            plan,
-            seed,
-            vec![
-                ("angle_deg".into(), args.angle),
-                ("max_thickness".into(), args.max_thickness),
-            ],
-        ),
-        methods,
-        ends,
-    }
-}
-
 /// `sss wedge`.
 ///
 /// # Errors
@@ -212,101 +30,31 @@ pub fn wedge_report(
 /// output cannot be written.
 pub fn run(args: &WedgeArgs) -> Result<(), CliError> {
     let c = &args.common;
-    let plan = c.plan(WEDGE_DEFAULT, &WEDGE_METHODS)?;
-    let settings = RenderSettings {
-        method: RenderMethod::MonteCarlo,
-        spp: plan.spp,
-        seed: c.seed,
-        max_events: c.max_events,
-        ..RenderSettings::default()
+    let plan = WedgePlan {
+        common: c.plan(WEDGE_DEFAULT, &WEDGE_METHODS)?,
+        angle_deg: args.angle,
+        max_thickness: args.max_thickness,
     };
-    let scene = wedge_scene(
-        plan.medium,
-        plan.resolution,
-        settings,
-        args.angle,
-        args.max_thickness,
+    // The scene's own checks (angle, thickness) before any work.
+    wedge_scene(
+        plan.common.medium,
+        plan.common.resolution,
+        plan.common.settings(),
+        plan.angle_deg,
+        plan.max_thickness,
     )
     .map_err(CliError::Input)?;
-    let pool = Pool::new(c.threads).map_err(CliError::Failure)?;
-    let (t, w) = (args.max_thickness, f64::from(plan.resolution.0));
-    // Profiles against the thickness below the column centre.
-    let thickness = move |j: usize| (j as f64 + 0.5) * t / w;
-    let runs = run_methods(&scene, &plan.methods, &pool, c.quiet, plan.bins, &thickness);
-    let report = wedge_report(&plan, c.seed, args, &runs);
-    emit(c, &report.methods, "thickness", &report, || {
-        let mut out = table(
-            &format!(
-                "E4 wedge: opening angle {} deg, thickness 0 to {} mean free paths across the field, sigma_s/sigma_a = {}, g = {}, eta = {}, {}x{} pixels, {} spp; light on the tilted face, camera on the top face (transmission)",
-                args.angle, args.max_thickness, c.ratio, c.g, c.eta, plan.resolution.0, plan.resolution.1, plan.spp
-            ),
-            "t",
-            &report.methods,
-        );
-        let _ = writeln!(
-            out,
-            "\nratio to mc at the thin end (first tenth) and the thick end (last tenth):"
-        );
-        for e in &report.ends {
-            let _ = writeln!(
-                out,
-                "{:>16}  thin {:.3} ± {:.3}   thick {:.3} ± {:.3}",
-                e.method, e.thin_end, e.thin_end_stderr, e.thick_end, e.thick_end_stderr
-            );
-        }
-        out
-    })?;
+    let pool = Pool::new(c.threads)?;
+    let done = wedge::run(&plan, &pool, c.quiet)?;
+    let report = &done.report;
+    emit(c, &report.methods, "thickness", report, || report.table(&plan))?;
     if let Some(path) = &c.plot {
-        let figure = Figure {
-            title: format!(
-                "E4 wedge (Fig. 5c): transmission, sigma_s/sigma_a = {}, eta = {}",
-                c.ratio, c.eta
-            ),
-            x_label: "wedge thickness (mean free paths)".into(),
-            y_label: "mean pixel value (radiance)".into(),
-            x_log: false,
-            y_log: false,
-            series: profile_series(&report.methods, 1.0),
-            legend: plotters::chart::SeriesLabelPosition::UpperRight,
-        };
-        plot::save(path, &figure).map_err(CliError::Failure)?;
-        let events = Figure {
-            title: "E4 wedge (Fig. 6b): mean scattering events per eye path".into(),
-            x_label: "normalised thickness".into(),
-            y_label: "events per path".into(),
-            x_log: false,
-            y_log: false,
-            series: report
-                .methods
-                .iter()
-                .filter(|r| !r.method.starts_with("jensen"))
-                .map(|r| Series {
-                    label: r.method.clone(),
-                    points: r
-                        .profile
-                        .x
-                        .iter()
-                        .map(|&x| x / t)
-                        .zip(r.profile.events.iter().copied())
-                        .collect(),
-                    color: super::shadow::method_colour(&r.method),
-                    mark: Mark::LineDots,
-                })
-                .collect(),
-            legend: plotters::chart::SeriesLabelPosition::UpperLeft,
-        };
-        plot::save(&events_path(path), &events).map_err(CliError::Failure)?;
+        let (profiles, events) = report.figures(&plan);
+        plot::save(path, &profiles)?;
+        plot::save(&wedge::events_path(path), &events)?;
     }
     if let Some(dir) = &c.images {
-        write_images(dir, "wedge", &scene, &runs).map_err(CliError::Failure)?;
+        write_images(dir, "wedge", &done.scene, &done.runs)?;
     }
     Ok(())
-}
-
-/// The events plot's file: `NAME-events.EXT` beside `--plot NAME.EXT`.
-#[must_use]
-pub fn events_path(plot: &std::path::Path) -> std::path::PathBuf {
-    let stem = plot.file_stem().and_then(|s| s.to_str()).unwrap_or("wedge");
-    let ext = plot.extension().and_then(|s| s.to_str()).unwrap_or("png");
-    plot.with_file_name(format!("{stem}-events.{ext}"))
 }

@@ -10,14 +10,23 @@
 
 use std::time::Instant;
 
+use std::fmt::Write as _;
+
 use indicatif::ProgressBar;
+use plotters::prelude::RGBColor;
+use plotters::chart::SeriesLabelPosition;
+use serde::{Serialize, Serializer};
 use sss_kernel::geometry::HalfSpace;
-use sss_kernel::hybrid::SourcePlacement;
 use sss_kernel::rng::stream;
-use sss_kernel::walk::{photon_walk, Absorption, Method, Outcome, PathStart, WalkConfig};
+use sss_kernel::walk::{
+    photon_walk, Absorption, Method as WalkMethod, Outcome, PathStart, WalkConfig,
+};
 use sss_kernel::{Medium, MediumError};
 
-use crate::parallel::{chunk_range, Merge, Runner};
+use super::ExperimentError;
+use crate::method::Method;
+use crate::output::plot::{Figure, Mark, Series};
+use crate::parallel::{chunk_range, progress_bar, Merge, Pool};
 use crate::stats::mean_and_stderr;
 
 /// The paper's σs/σa grid of Fig. 6a.
@@ -26,38 +35,24 @@ pub const PAPER_RATIOS: [f64; 9] = [1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0, 
 /// The paper's g values of Fig. 6a.
 pub const PAPER_GS: [f64; 3] = [0.0, 0.5, 0.9];
 
-/// Which walk E2 measures.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CostMethod {
-    /// Pure Monte Carlo, analog absorption.
-    MonteCarlo,
-    /// Hybrid, implicit absorption, `paper` placement.
-    Hybrid,
-}
+/// The methods E2 measures, in output order: pure Monte Carlo with analog absorption and
+/// the hybrid (paper placement) with implicit absorption.
+pub const METHODS: [Method; 2] = [Method::MonteCarlo, Method::HYBRID];
 
-impl CostMethod {
-    /// `mc` or `hybrid`.
-    #[must_use]
-    pub const fn name(self) -> &'static str {
-        match self {
-            Self::MonteCarlo => "mc",
-            Self::Hybrid => "hybrid",
-        }
-    }
-
-    /// The walk configuration (with the given event bound).
-    #[must_use]
-    pub fn walk(self, max_events: u32) -> WalkConfig {
-        let (method, absorption) = match self {
-            Self::MonteCarlo => (Method::MonteCarlo, Absorption::Analog),
-            Self::Hybrid => (Method::Hybrid(SourcePlacement::Paper), Absorption::Implicit),
-        };
-        WalkConfig {
-            method,
-            absorption,
-            max_events,
-            ..WalkConfig::default()
-        }
+/// E2's walk for `method` (pure MC: analog absorption; the hybrid: implicit absorption,
+/// its own placement), with the given event bound.
+#[must_use]
+pub fn cost_walk(method: Method, max_events: u32) -> WalkConfig {
+    let absorption = if method == Method::MonteCarlo {
+        Absorption::Analog
+    } else {
+        Absorption::Implicit
+    };
+    WalkConfig {
+        method: method.walk().unwrap_or(WalkMethod::MonteCarlo),
+        absorption,
+        max_events,
+        ..WalkConfig::default()
     }
 }
 
@@ -94,15 +89,17 @@ impl Merge for EventTally {
     }
 }
 
-/// One row of E2.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// One row of E2 (its JSON: these keys in this order, `method` as its family, `mc` or
+/// `hybrid`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct EventsRow {
     /// σs/σa.
     pub ratio: f64,
     /// g.
     pub g: f32,
     /// The walk.
-    pub method: CostMethod,
+    #[serde(serialize_with = "family")]
+    pub method: Method,
     /// Photons traced.
     pub photons: u64,
     /// Mean scattering events per photon.
@@ -122,8 +119,8 @@ pub struct EventsPoint {
     pub medium: Medium,
     /// σs/σa as given (for the report).
     pub ratio: f64,
-    /// The walk.
-    pub method: CostMethod,
+    /// The walk ([`METHODS`]).
+    pub method: Method,
     /// Photons (≥ 1).
     pub photons: u64,
     /// The seed.
@@ -136,7 +133,7 @@ pub struct EventsPoint {
 #[must_use]
 pub fn events_chunk(point: &EventsPoint, chunk: u64) -> EventTally {
     let (start, _) = PathStart::pencil_beam(point.medium.eta());
-    let walk = point.method.walk(point.max_events);
+    let walk = cost_walk(point.method, point.max_events);
     let mut tally = EventTally::default();
     for index in chunk_range(point.photons, chunk) {
         let mut rng = stream(point.seed, index);
@@ -154,9 +151,9 @@ pub fn events_chunk(point: &EventsPoint, chunk: u64) -> EventTally {
 
 /// Runs one E2 point.
 #[must_use]
-pub fn run_point(point: &EventsPoint, runner: &Runner, progress: &ProgressBar) -> EventsRow {
+pub fn run_point(point: &EventsPoint, pool: &Pool, progress: &ProgressBar) -> EventsRow {
     let started = Instant::now();
-    let tally = runner.run(point.photons, progress, EventTally::default(), |k| {
+    let tally = pool.run(point.photons, progress, EventTally::default(), |k| {
         events_chunk(point, k)
     });
     let seconds = started.elapsed().as_secs_f64();
@@ -173,3 +170,191 @@ pub fn run_point(point: &EventsPoint, runner: &Runner, progress: &ProgressBar) -
         truncated: tally.truncated,
     }
 }
+
+fn family<S: Serializer>(method: &Method, serializer: S) -> Result<S::Ok, S::Error> {
+    serializer.serialize_str(method.family())
+}
+
+/// What `sss events` runs: every (method, g, σs/σa) point, σt = 1.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EventsConfig {
+    /// Photons per point (≥ 1).
+    pub photons: u64,
+    /// The seed of every point.
+    pub seed: u64,
+    /// σs/σa values (finite, ≥ 0).
+    pub ratios: Vec<f64>,
+    /// g values.
+    pub gs: Vec<f32>,
+    /// η.
+    pub eta: f32,
+    /// Event bound (≥ 1).
+    pub max_events: u32,
+}
+
+impl EventsConfig {
+    /// The points, ordered by method, then g, then σs/σa.
+    ///
+    /// # Errors
+    /// [`ExperimentError::Medium`] for a (ratio, g, η) that is not a valid medium.
+    pub fn points(&self) -> Result<Vec<EventsPoint>, ExperimentError> {
+        let mut points = Vec::new();
+        for method in METHODS {
+            for &g in &self.gs {
+                for &ratio in &self.ratios {
+                    points.push(EventsPoint {
+                        medium: ratio_medium(ratio, g, self.eta)?,
+                        ratio,
+                        method,
+                        photons: self.photons,
+                        seed: self.seed,
+                        max_events: self.max_events,
+                    });
+                }
+            }
+        }
+        Ok(points)
+    }
+}
+
+/// Runs every point of `config` on `pool`, one progress bar over all (hidden with
+/// `quiet`).
+///
+/// # Errors
+/// [`ExperimentError::Medium`] for an invalid point (before any work).
+pub fn run(
+    config: &EventsConfig,
+    pool: &Pool,
+    quiet: bool,
+) -> Result<Vec<EventsRow>, ExperimentError> {
+    let points = config.points()?;
+    let bar = progress_bar(config.photons * points.len() as u64, "events", quiet);
+    let rows = points
+        .iter()
+        .map(|point| {
+            bar.set_message(format!(
+                "{} g={} R={}",
+                point.method.family(),
+                point.medium.g(),
+                point.ratio
+            ));
+            run_point(point, pool, &bar)
+        })
+        .collect();
+    bar.finish_and_clear();
+    Ok(rows)
+}
+
+/// The readable report: one line per σs/σa, a column pair (events, µs per photon) per
+/// (method, g).
+#[must_use]
+pub fn table(rows: &[EventsRow]) -> String {
+    let mut columns: Vec<(Method, f32)> = Vec::new();
+    let mut ratios: Vec<f64> = Vec::new();
+    for row in rows {
+        if !columns.contains(&(row.method, row.g)) {
+            columns.push((row.method, row.g));
+        }
+        if !ratios.contains(&row.ratio) {
+            ratios.push(row.ratio);
+        }
+    }
+    let mut out = String::new();
+    let photons = rows.first().map_or(0, |r| r.photons);
+    let _ = writeln!(
+        out,
+        "E2 mean scattering events per photon (and microseconds per photon), {photons} photons a point;"
+    );
+    let _ = writeln!(
+        out,
+        "mc: analog absorption; hybrid: implicit absorption, paper placement; sigma_t = 1"
+    );
+    let _ = write!(out, "\n{:>10}", "s_s/s_a");
+    for (method, g) in &columns {
+        let _ = write!(out, "{:>22}", format!("{} g={g}", method.family()));
+    }
+    out.push('\n');
+    for ratio in ratios {
+        let _ = write!(out, "{ratio:>10}");
+        for &(method, g) in &columns {
+            let cell = rows
+                .iter()
+                .find(|r| r.method == method && r.g == g && r.ratio == ratio)
+                .map_or_else(
+                    || "-".to_string(),
+                    |r| {
+                        format!(
+                            "{:.2} ({:.2} us)",
+                            r.mean_events,
+                            r.seconds_per_photon * 1e6
+                        )
+                    },
+                );
+            let _ = write!(out, "{cell:>22}");
+        }
+        out.push('\n');
+    }
+    let truncated: u64 = rows.iter().map(|r| r.truncated).sum();
+    if truncated > 0 {
+        let _ = writeln!(
+            out,
+            "\n{truncated} photons reached --max-events (truncated)"
+        );
+    }
+    out
+}
+
+/// Fig. 6a: mean scattering events per photon against σs/σa (log-log), one series per
+/// (method, g): Monte Carlo in warm colours, hybrid in cool ones.
+#[must_use]
+pub fn figure(rows: &[EventsRow]) -> Figure {
+    let mut keys: Vec<(Method, f32)> = Vec::new();
+    for row in rows {
+        if !keys.contains(&(row.method, row.g)) {
+            keys.push((row.method, row.g));
+        }
+    }
+    const WARM: [RGBColor; 3] = [
+        RGBColor(214, 39, 40),
+        RGBColor(255, 127, 14),
+        RGBColor(140, 86, 75),
+    ];
+    const COOL: [RGBColor; 3] = [
+        RGBColor(31, 119, 180),
+        RGBColor(44, 160, 44),
+        RGBColor(148, 103, 189),
+    ];
+    let (mut warm, mut cool) = (0, 0);
+    let series = keys
+        .iter()
+        .map(|&(method, g)| {
+            let color = if method == Method::MonteCarlo {
+                warm += 1;
+                WARM[(warm - 1) % WARM.len()]
+            } else {
+                cool += 1;
+                COOL[(cool - 1) % COOL.len()]
+            };
+            Series {
+                label: format!("{} g = {g}", method.family()),
+                points: rows
+                    .iter()
+                    .filter(|r| r.method == method && r.g == g)
+                    .map(|r| (r.ratio, r.mean_events))
+                    .collect(),
+                color,
+                mark: Mark::LineDots,
+            }
+        })
+        .collect();
+    Figure {
+        title: "Mean scattering events per photon (semi-infinite medium)".to_string(),
+        x_label: "sigma_s / sigma_a".to_string(),
+        y_label: "events per photon".to_string(),
+        x_log: true,
+        y_log: true,
+        series,
+        legend: SeriesLabelPosition::UpperLeft,
+    }
+}
+

@@ -22,6 +22,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
+use super::OutputError;
 use super::image::{auto_exposure, luminance, srgb8, tone_map, write_png_bytes, RgbImage};
 
 /// The fraction of the reference's 99th-percentile luminance above which a pixel is lit.
@@ -48,12 +49,12 @@ pub struct Comparison {
 ///
 /// # Errors
 /// A one-line message if the resolutions differ.
-pub fn compare(image: &RgbImage, reference: &RgbImage) -> Result<Comparison, String> {
+pub fn compare(image: &RgbImage, reference: &RgbImage) -> Result<Comparison, OutputError> {
     if (image.width, image.height) != (reference.width, reference.height) {
-        return Err(format!(
+        return Err(OutputError::Invalid(format!(
             "the reference is {}x{} but the image is {}x{}: expected the same resolution",
             reference.width, reference.height, image.width, image.height
-        ));
+        )));
     }
     let threshold = LIT_FRACTION / f64::from(auto_exposure(reference));
     let (mut n, mut se, mut sum_r, mut sum_x, mut rel) = (0usize, 0.0, 0.0, 0.0, 0.0);
@@ -106,12 +107,12 @@ pub fn write_comparison_png(
     path: &Path,
     image: &RgbImage,
     reference: &RgbImage,
-) -> Result<(), String> {
+) -> Result<(), OutputError> {
     if (image.width, image.height) != (reference.width, reference.height) {
-        return Err(format!(
+        return Err(OutputError::Invalid(format!(
             "the reference is {}x{} but the image is {}x{}: expected the same resolution",
             reference.width, reference.height, image.width, image.height
-        ));
+        )));
     }
     let exposure = auto_exposure(reference);
     let (w, h) = (image.width as usize, image.height as usize);

@@ -4,6 +4,8 @@
 
 use std::path::Path;
 
+use super::OutputError;
+
 use ::exr::meta::attribute::{AttributeValue, Text};
 use ::exr::prelude::{
     read_first_rgba_layer_from_file, Encoding, Image, Layer, LayerAttributes, SpecificChannels,
@@ -23,7 +25,7 @@ pub fn write_exr(
     path: &Path,
     image: &RgbImage,
     attributes: &[(String, String)],
-) -> Result<(), String> {
+) -> Result<(), OutputError> {
     super::create_parent(path)?;
     let width = image.width as usize;
     let pixels = &image.pixels;
@@ -50,7 +52,7 @@ pub fn write_exr(
     exr_image
         .write()
         .to_buffered(&mut bytes)
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        .map_err(|e| OutputError::Write(format!("cannot write {}: {e}", path.display())))?;
     let mut bytes = bytes.into_inner();
     order_attributes(&mut bytes, attributes);
     super::write_atomic(path, &bytes)
@@ -119,7 +121,7 @@ fn order_attributes(bytes: &mut [u8], attributes: &[(String, String)]) {
 ///
 /// # Errors
 /// A one-line message naming the file (missing, not an EXR, no RGB channels).
-pub fn read_exr(path: &Path) -> Result<(RgbImage, Vec<(String, String)>), String> {
+pub fn read_exr(path: &Path) -> Result<(RgbImage, Vec<(String, String)>), OutputError> {
     struct Pixels {
         width: usize,
         data: Vec<[f32; 3]>,
@@ -135,7 +137,12 @@ pub fn read_exr(path: &Path) -> Result<(RgbImage, Vec<(String, String)>), String
             pixels.data[p.y() * w + p.x()] = [r, g, b];
         },
     )
-    .map_err(|e| format!("cannot read {} as an EXR image: {e}", path.display()))?;
+    .map_err(|e| {
+        OutputError::Read(format!(
+            "cannot read {} as an EXR image: {e}",
+            path.display()
+        ))
+    })?;
     let size = image.layer_data.size;
     // A single-layer file has one header; the crate may file custom attributes with the
     // image or with the layer, so both are read.

@@ -10,6 +10,8 @@
 
 use std::path::Path;
 
+use super::OutputError;
+
 /// A linear RGB image, row-major, row 0 at the top.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RgbImage {
@@ -85,13 +87,20 @@ pub fn tone_map(image: &RgbImage, exposure: f32) -> Vec<u8> {
 ///
 /// # Errors
 /// A one-line message naming the file.
-pub fn write_png_bytes(path: &Path, width: u32, height: u32, bytes: Vec<u8>) -> Result<(), String> {
+pub fn write_png_bytes(
+    path: &Path,
+    width: u32,
+    height: u32,
+    bytes: Vec<u8>,
+) -> Result<(), OutputError> {
     let buffer = ::image::RgbImage::from_raw(width, height, bytes)
-        .ok_or_else(|| format!("cannot write {}: wrong buffer size", path.display()))?;
+        .ok_or_else(|| {
+            OutputError::Invalid(format!("cannot write {}: wrong buffer size", path.display()))
+        })?;
     let mut png = std::io::Cursor::new(Vec::new());
     buffer
         .write_to(&mut png, ::image::ImageFormat::Png)
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        .map_err(|e| OutputError::Write(format!("cannot write {}: {e}", path.display())))?;
     super::write_atomic(path, png.get_ref())
 }
 
@@ -99,7 +108,7 @@ pub fn write_png_bytes(path: &Path, width: u32, height: u32, bytes: Vec<u8>) -> 
 ///
 /// # Errors
 /// A one-line message naming the file.
-pub fn write_png(path: &Path, image: &RgbImage, exposure: f32) -> Result<(), String> {
+pub fn write_png(path: &Path, image: &RgbImage, exposure: f32) -> Result<(), OutputError> {
     write_png_bytes(path, image.width, image.height, tone_map(image, exposure))
 }
 
@@ -133,7 +142,7 @@ pub fn write_scalar_png(
     height: u32,
     values: &[f64],
     max: f64,
-) -> Result<(), String> {
+) -> Result<(), OutputError> {
     let scale = if max > 0.0 { 1.0 / max } else { 0.0 };
     let bytes = values
         .iter()

@@ -13,8 +13,7 @@ use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::experiment::events::{CostMethod, EventsRow};
-use crate::experiment::slab::{SlabMethod, SlabResult};
+use super::OutputError;
 
 /// Image size in pixels (PNG) or user units (SVG).
 const SIZE: (u32, u32) = (960, 680);
@@ -78,7 +77,7 @@ pub enum Format {
 ///
 /// # Errors
 /// A one-line message if the extension is neither `png` nor `svg`.
-pub fn format_of(path: &Path) -> Result<Format, String> {
+pub fn format_of(path: &Path) -> Result<Format, OutputError> {
     match path
         .extension()
         .and_then(|e| e.to_str())
@@ -87,10 +86,10 @@ pub fn format_of(path: &Path) -> Result<Format, String> {
     {
         Some("png") => Ok(Format::Png),
         Some("svg") => Ok(Format::Svg),
-        _ => Err(format!(
+        _ => Err(OutputError::Invalid(format!(
             "invalid plot file {}: expected a name ending in .png or .svg",
             path.display()
-        )),
+        ))),
     }
 }
 
@@ -111,15 +110,15 @@ fn ensure_font() -> Result<(), String> {
 ///
 /// # Errors
 /// A one-line message: a bad extension, an unwritable file, or a drawing failure.
-pub fn save(path: &Path, figure: &Figure) -> Result<(), String> {
+pub fn save(path: &Path, figure: &Figure) -> Result<(), OutputError> {
     let format = format_of(path)?;
-    ensure_font()?;
+    ensure_font().map_err(OutputError::Write)?;
     super::create_parent(path)?;
     let result = match format {
         Format::Png => draw(BitMapBackend::new(path, SIZE).into_drawing_area(), figure),
         Format::Svg => draw(SVGBackend::new(path, SIZE).into_drawing_area(), figure),
     };
-    result.map_err(|e| format!("cannot draw {}: {e}", path.display()))
+    result.map_err(|e| OutputError::Write(format!("cannot draw {}: {e}", path.display())))
 }
 
 /// The range of the kept coordinates, padded (multiplicatively on a log axis).
@@ -270,105 +269,6 @@ where
         .draw()
         .map_err(|e| e.to_string())?;
     root.present().map_err(|e| e.to_string())
-}
-
-/// The colour of an E1 method.
-fn method_color(method: SlabMethod) -> RGBColor {
-    match method {
-        SlabMethod::MonteCarlo => RGBColor(0, 0, 0),
-        SlabMethod::Hybrid(_) => RGBColor(214, 39, 40),
-        SlabMethod::Dipole => RGBColor(31, 119, 180),
-    }
-}
-
-/// Fig. 5a: R(r) on a log scale against r, one series per method (Monte Carlo as dots,
-/// the others as lines).
-#[must_use]
-pub fn slab_figure(results: &[SlabResult], subtitle: &str) -> Figure {
-    let series = results
-        .iter()
-        .map(|result| Series {
-            label: result.method.label(),
-            points: result
-                .r
-                .iter()
-                .copied()
-                .zip(result.values.iter().copied())
-                .collect(),
-            color: method_color(result.method),
-            mark: if result.method == SlabMethod::MonteCarlo {
-                Mark::Dots
-            } else {
-                Mark::Line
-            },
-        })
-        .collect();
-    Figure {
-        title: format!("Diffuse reflectance R(r), semi-infinite medium ({subtitle})"),
-        x_label: "r (medium length units)".to_string(),
-        y_label: "R(r) per unit area per incident photon".to_string(),
-        x_log: false,
-        y_log: true,
-        series,
-        legend: SeriesLabelPosition::UpperRight,
-    }
-}
-
-/// Fig. 6a: mean scattering events per photon against σs/σa (log-log), one series per
-/// (method, g): Monte Carlo in warm colours, hybrid in cool ones.
-#[must_use]
-pub fn events_figure(rows: &[EventsRow]) -> Figure {
-    let mut keys: Vec<(CostMethod, f32)> = Vec::new();
-    for row in rows {
-        if !keys.contains(&(row.method, row.g)) {
-            keys.push((row.method, row.g));
-        }
-    }
-    const WARM: [RGBColor; 3] = [
-        RGBColor(214, 39, 40),
-        RGBColor(255, 127, 14),
-        RGBColor(140, 86, 75),
-    ];
-    const COOL: [RGBColor; 3] = [
-        RGBColor(31, 119, 180),
-        RGBColor(44, 160, 44),
-        RGBColor(148, 103, 189),
-    ];
-    let (mut warm, mut cool) = (0, 0);
-    let series = keys
-        .iter()
-        .map(|&(method, g)| {
-            let color = match method {
-                CostMethod::MonteCarlo => {
-                    warm += 1;
-                    WARM[(warm - 1) % WARM.len()]
-                }
-                CostMethod::Hybrid => {
-                    cool += 1;
-                    COOL[(cool - 1) % COOL.len()]
-                }
-            };
-            Series {
-                label: format!("{} g = {g}", method.name()),
-                points: rows
-                    .iter()
-                    .filter(|r| r.method == method && r.g == g)
-                    .map(|r| (r.ratio, r.mean_events))
-                    .collect(),
-                color,
-                mark: Mark::LineDots,
-            }
-        })
-        .collect();
-    Figure {
-        title: "Mean scattering events per photon (semi-infinite medium)".to_string(),
-        x_label: "sigma_s / sigma_a".to_string(),
-        y_label: "events per photon".to_string(),
-        x_log: true,
-        y_log: true,
-        series,
-        legend: SeriesLabelPosition::UpperLeft,
-    }
 }
 
 #[cfg(test)]

@@ -39,7 +39,7 @@ use sss_kernel::hybrid::IsotropicSource;
 use sss_kernel::phase::hg_eval;
 use sss_kernel::rng::{stream, unit_f32, Stream};
 use sss_kernel::walk::{
-    eye_walk, refract_in, Connection, Handoff, LightSample, Method, Outcome, PathStart, WalkConfig,
+    eye_walk, refract_in, Connection, Handoff, LightSample, Outcome, PathStart, WalkConfig,
 };
 use sss_kernel::{Medium, Rng, Vec3};
 
@@ -47,7 +47,8 @@ use super::film::{stream_index, SampleValue};
 use super::geometry::Geometry;
 use super::incidence::IncidenceSampler;
 use super::light::{Lights, StraightConnection};
-use super::{RenderMethod, Scene, SingleScatter};
+use super::scene::Scene;
+use crate::method::{Method, SingleScatter};
 
 /// 1/π.
 const INV_PI: f64 = std::f64::consts::FRAC_1_PI;
@@ -145,11 +146,23 @@ pub fn render_sample<G: Geometry + ?Sized>(
         };
         out.paths += 1;
         let (directional, diffuse) = match scene.settings.method {
-            RenderMethod::MonteCarlo | RenderMethod::Hybrid(_) => walk(
+            Method::MonteCarlo | Method::Hybrid(_) => walk(
                 scene, geometry, medium, c, &start, sampler, &mut rng, &mut out,
             ),
-            RenderMethod::Jensen(single) => jensen(
+            Method::Jensen(single) => jensen(
                 scene, geometry, medium, c, &start, single, sampler, &mut rng,
+            ),
+            // Scenes refuse the dipole's closed form (it renders no image); were it here,
+            // Jensen's estimate is the one that contains it.
+            Method::Dipole => jensen(
+                scene,
+                geometry,
+                medium,
+                c,
+                &start,
+                SingleScatter::Connected,
+                sampler,
+                &mut rng,
             ),
         };
         // The walks and S⁽¹⁾ estimate F_t(ω_o) times the radiance inside the medium;
@@ -180,10 +193,11 @@ fn walk<G: Geometry + ?Sized>(
     rng: &mut Stream,
     out: &mut SampleValue,
 ) -> (f64, f64) {
-    let method = match scene.settings.method {
-        RenderMethod::Hybrid(placement) => Method::Hybrid(placement),
-        _ => Method::MonteCarlo,
-    };
+    let method = scene
+        .settings
+        .method
+        .walk()
+        .unwrap_or(sss_kernel::walk::Method::MonteCarlo);
     let config = WalkConfig {
         max_events: scene.settings.max_events,
         ..WalkConfig::with_method(method)

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::{ShardError, ShardSpec};
+use super::{Kind, ShardError, ShardSpec};
 
 /// The first 8 bytes of every partial file: `\x89SSP\r\n\x1a\n`.
 pub const MAGIC: [u8; 8] = [0x89, b'S', b'S', b'P', b'\r', b'\n', 0x1a, b'\n'];
@@ -32,7 +32,7 @@ pub struct Header {
     /// `sss <version>` of the writer.
     pub tool: String,
     /// The payload kind: `slab` or `render`.
-    pub kind: String,
+    pub kind: Kind,
     /// The canonical command line of the whole run (no `--shard`, `--partial`,
     /// `--threads`).
     pub command: String,
@@ -120,9 +120,9 @@ pub struct Trailer {
 /// across shards, in the merge); a render shard stores its passes already folded into one
 /// film (the sums are integers, so the fold is exact in any grouping), none if empty.
 #[must_use]
-pub fn records_for(kind: &str, range: &Range<u64>) -> u64 {
+pub fn records_for(kind: &Kind, range: &Range<u64>) -> u64 {
     let chunks = range.end.saturating_sub(range.start);
-    if kind == super::render::KIND {
+    if *kind == Kind::Render {
         u64::from(chunks > 0)
     } else {
         chunks
@@ -239,7 +239,7 @@ impl PartialWriter {
     /// # Errors
     /// [`ShardError::Io`] naming the file.
     pub fn create(path: &Path, header: &Header) -> Result<Self, ShardError> {
-        crate::output::create_parent(path).map_err(ShardError::Io)?;
+        crate::output::create_parent(path).map_err(|e| ShardError::Io(e.to_string()))?;
         let name = path.file_name().ok_or_else(|| {
             ShardError::Io(format!("cannot write {}: not a file name", path.display()))
         })?;

@@ -153,24 +153,63 @@ impl FromStr for ShardSpec {
     }
 }
 
-/// Why a partial could not be written, read or merged: one line.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub enum ShardError {
-    /// The partials given are refused (bad file, another run, incomplete set): exit 2.
-    Refused(String),
-    /// A file could not be read or written: exit 1.
-    Io(String),
+/// The payload kind of a partial: which run wrote it, so which merge reads it. Its name in
+/// the header is `slab` or `render`; a kind this `sss` does not know (a file from a newer
+/// tool) reads as [`Kind::Other`] so that `sss merge` can refuse it by name.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Kind {
+    /// `sss slab` partials ([`slab`]).
+    Slab,
+    /// `sss render` partials ([`render`]).
+    Render,
+    /// Another kind, as named in the file.
+    Other(String),
 }
 
-impl fmt::Display for ShardError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+impl Kind {
+    /// The header's name of the kind.
+    #[must_use]
+    pub fn name(&self) -> &str {
         match self {
-            Self::Refused(m) | Self::Io(m) => f.write_str(m),
+            Self::Slab => "slab",
+            Self::Render => "render",
+            Self::Other(name) => name,
         }
     }
 }
 
-impl std::error::Error for ShardError {}
+impl fmt::Display for Kind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl Serialize for Kind {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
+    }
+}
+
+impl<'de> Deserialize<'de> for Kind {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        Ok(match String::deserialize(deserializer)?.as_str() {
+            "slab" => Self::Slab,
+            "render" => Self::Render,
+            other => Self::Other(other.to_string()),
+        })
+    }
+}
+
+/// Why a partial could not be written, read or merged: one line.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum ShardError {
+    /// The partials given are refused (bad file, another run, incomplete set): exit 2.
+    #[error("{0}")]
+    Refused(String),
+    /// A file could not be read or written: exit 1.
+    #[error("{0}")]
+    Io(String),
+}
 
 /// FNV-1a, 64 bits: the `run_hash` and `medium_hash` of the headers (identification, not
 /// integrity: the CRC-32 covers that).

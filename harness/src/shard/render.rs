@@ -56,12 +56,12 @@ use super::format::{
     records_for, tool, units_in, Chunks, Header, Partial, PartialWriter, PayloadShape, Trailer,
     Units,
 };
-use super::{ShardError, ShardSpec};
+use super::{Kind, ShardError, ShardSpec};
 use crate::render::film::{pass_count, Film, PixelSums};
-use crate::render::{add_pass, progress_bar, Pool, RenderMethod, Scene, SceneSurface, PASS_SPP};
+use crate::method::{deserialize_placement, serialize_placement, Method, Placement};
+use crate::parallel::Pool;
+use crate::render::{add_pass, progress_bar, Scene, SceneSurface, PASS_SPP};
 
-/// The `kind` of render partials.
-pub const KIND: &str = "render";
 
 /// The payload's one section.
 pub const SECTION: &str = "film";
@@ -79,10 +79,14 @@ pub struct RenderRun {
     pub scene: String,
     /// FNV-1a-64 of [`canonical_scene`], 16 hex digits.
     pub scene_hash: String,
-    /// The method's label (`mc`, `hybrid-paper`, `jensen`, …; the EXR's `sss.method`).
-    pub method: String,
+    /// The method (`mc`, `hybrid-paper`, `jensen`, …; the EXR's `sss.method`).
+    pub method: Method,
     /// The hybrid's source placement (`paper`, `nearest`); `null` for other methods.
-    pub placement: Option<String>,
+    #[serde(
+        serialize_with = "serialize_placement",
+        deserialize_with = "deserialize_placement"
+    )]
+    pub placement: Option<Placement>,
     /// The seed.
     pub seed: u64,
     /// Samples per pixel of the whole render.
@@ -175,11 +179,8 @@ pub fn run_of(scene: &Scene, scene_path: &Path) -> Result<RenderRun, String> {
     Ok(RenderRun {
         scene: scene.name.clone(),
         scene_hash: scene_hash(scene, scene_path)?,
-        method: s.method.label(),
-        placement: match s.method {
-            RenderMethod::Hybrid(p) => Some(p.name().to_string()),
-            _ => None,
-        },
+        method: s.method,
+        placement: s.method.placement(),
         seed: s.seed,
         spp: s.spp,
         pass_spp: PASS_SPP,
@@ -194,10 +195,8 @@ pub fn run_of(scene: &Scene, scene_path: &Path) -> Result<RenderRun, String> {
 pub fn canonical_command(scene: &Scene, scene_path: &Path) -> String {
     let s = &scene.settings;
     let (method, placement) = match s.method {
-        RenderMethod::MonteCarlo => ("mc", None),
-        RenderMethod::Hybrid(p) => ("hybrid", Some(p.name())),
-        RenderMethod::Jensen(crate::render::SingleScatter::Connected) => ("jensen", None),
-        RenderMethod::Jensen(crate::render::SingleScatter::AtEntry) => ("jensen-at-entry", None),
+        Method::Hybrid(p) => ("hybrid", Some(p.name())),
+        other => (other.name(), None),
     };
     let mut c = format!("sss render {} --method {method}", scene_path.display());
     if let Some(p) = placement {
@@ -235,7 +234,7 @@ pub fn header(scene: &Scene, scene_path: &Path, shard: ShardSpec) -> Result<Head
     let text = serde_json::to_value(&run).unwrap_or_default();
     Ok(Header {
         tool: tool(),
-        kind: KIND.to_string(),
+        kind: Kind::Render,
         command: canonical_command(scene, scene_path),
         run_hash: format!("{:016x}", super::fnv1a64(text.to_string().as_bytes())),
         run: text,
@@ -254,7 +253,7 @@ pub fn header(scene: &Scene, scene_path: &Path, shard: ShardSpec) -> Result<Head
         },
         payload: PayloadShape {
             sections: vec![SECTION.to_string()],
-            records: records_for(KIND, &range),
+            records: records_for(&Kind::Render, &range),
             record_bytes: record_bytes(scene.camera.width, scene.camera.height),
         },
     })
@@ -342,7 +341,7 @@ pub fn write_partial(
     let mut film = Film::new(camera.width, camera.height, settings.spp, settings.seed);
     let bar = progress_bar(
         camera.pixels() * header.units.shard,
-        &settings.method.label(),
+        settings.method.name(),
         quiet || header.units.shard == 0,
     );
     for pass in header.chunks.range() {
@@ -420,7 +419,7 @@ pub fn merge(partials: &[Partial], order: &[usize]) -> Result<MergedRender, Shar
         let name = checked.path.display();
         let refuse = |m: String| ShardError::Refused(format!("{name}: {m}"));
         let h = &checked.header;
-        if h.kind != KIND
+        if h.kind != Kind::Render
             || h.payload.sections != [SECTION]
             || h.payload.record_bytes != record_bytes(width, height)
             || h.chunks.total != u64::from(pass_count(run.spp))
@@ -577,7 +576,7 @@ mod tests {
         if let Err(e) = crate::scene::load_scene(&scene_file) {
             // A build without mesh scenes (E5) has nothing to hash here.
             assert!(
-                e.contains("not supported") || e.contains("unknown field `path`"),
+                e.0.contains("not supported") || e.0.contains("unknown field `path`"),
                 "{e}"
             );
             return;

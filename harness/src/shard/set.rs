@@ -250,7 +250,7 @@ pub fn check(partials: &[Partial]) -> Result<Coverage, ShardError> {
         units: partials.iter().map(|p| p.header.units.shard).sum(),
         total_units: a.units.total,
         unit_name: a.units.name.clone(),
-        chunk_name: if a.kind == super::render::KIND {
+        chunk_name: if a.kind == super::Kind::Render {
             "passes"
         } else {
             "chunks"

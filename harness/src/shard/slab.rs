@@ -1,10 +1,10 @@
 //! The `slab` payload kind: shards of `sss slab` (E1) and their merge.
 //!
 //! A shard runs each photon-tracing method of the run (`mc`, `hybrid`; in output order)
-//! over its chunk range with [`Runner::run_chunks`] and streams every chunk's
+//! over its chunk range with [`Pool::run_chunks`] and streams every chunk's
 //! [`RadialTally`] into the partial as one record (layout in the [module docs](super)).
 //! The merge folds the records of every partial, by chunk index, with the
-//! [`InOrderFold`] that [`Runner::run`] uses, and finishes each method with
+//! [`InOrderFold`] that [`Pool::run`] uses, and finishes each method with
 //! [`SlabRun::finish`]: the same calls on the same chunk tallies as the unsharded run.
 //! The dipole traces no photons: its partial section is absent and the merge recomputes
 //! its closed form. So `--method all` shards like any other method.
@@ -16,38 +16,35 @@ use std::path::Path;
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
-use sss_kernel::hybrid::SourcePlacement;
 use sss_kernel::Medium;
 
 use super::format::{
     tool, units_in, Chunks, Header, Partial, PartialWriter, PayloadShape, Trailer, Units,
 };
-use super::{fnv1a64, ShardError, ShardSpec};
+use super::{fnv1a64, Kind, ShardError, ShardSpec};
+use crate::ledger::LedgerTotals;
+use crate::method::Method;
 use crate::experiment::slab::{
-    LedgerTotals, RadialTally, Rings, SlabConfig, SlabMethod, SlabResult, SlabRun,
+    RadialTally, Rings, SlabConfig, SlabResult, SlabRun,
 };
-use crate::parallel::{chunk_count, chunk_range, progress_bar, InOrderFold, Runner, CHUNK_PHOTONS};
+use crate::parallel::{chunk_count, chunk_range, progress_bar, InOrderFold, Pool, CHUNK_PHOTONS};
 
-/// The `kind` of slab partials.
-pub const KIND: &str = "slab";
 
 /// A method as the partial names it: `mc`, `hybrid:paper`, `hybrid:nearest`, `dipole`.
 #[must_use]
-pub fn method_key(method: SlabMethod) -> String {
+pub fn method_key(method: Method) -> String {
     match method.placement() {
-        Some(p) => format!("{}:{}", method.name(), p.name()),
-        None => method.name().to_string(),
+        Some(p) => format!("{}:{}", method.family(), p.name()),
+        None => method.family().to_string(),
     }
 }
 
-fn parse_method(key: &str) -> Option<SlabMethod> {
-    Some(match key {
-        "mc" => SlabMethod::MonteCarlo,
-        "hybrid:paper" => SlabMethod::Hybrid(SourcePlacement::Paper),
-        "hybrid:nearest" => SlabMethod::Hybrid(SourcePlacement::Nearest),
-        "dipole" => SlabMethod::Dipole,
-        _ => return None,
-    })
+/// The method a partial names (the inverse of [`method_key`], for E1's methods).
+fn parse_method(key: &str) -> Option<Method> {
+    Method::ALL
+        .into_iter()
+        .filter(|m| crate::experiment::slab::accepts(*m))
+        .find(|m| method_key(*m) == key)
 }
 
 /// The medium's coefficients as exact strings (Rust's shortest round-trip form of f32).
@@ -82,7 +79,7 @@ fn medium_hash(m: &Medium) -> String {
 
 /// The canonical `run` description of `config` and `methods`.
 #[must_use]
-pub fn run_description(config: &SlabConfig, methods: &[SlabMethod]) -> serde_json::Value {
+pub fn run_description(config: &SlabConfig, methods: &[Method]) -> serde_json::Value {
     let m = &config.medium;
     let text = SlabRunText {
         methods: methods.iter().map(|&x| method_key(x)).collect(),
@@ -109,7 +106,7 @@ pub fn run_description(config: &SlabConfig, methods: &[SlabMethod]) -> serde_jso
 /// One line naming what does not parse.
 pub fn run_from_description(
     run: &serde_json::Value,
-) -> Result<(SlabConfig, Vec<SlabMethod>), String> {
+) -> Result<(SlabConfig, Vec<Method>), String> {
     let text: SlabRunText = serde_json::from_value(run.clone())
         .map_err(|e| format!("bad slab run description: {e}"))?;
     let f32_of = |name: &str, s: &str| {
@@ -153,10 +150,10 @@ pub fn run_from_description(
 /// The canonical command line of the run: every option explicit, floats exact (an f32
 /// is written as the f64 of the same value, which `sss slab` narrows back exactly).
 #[must_use]
-pub fn canonical_command(config: &SlabConfig, methods: &[SlabMethod]) -> String {
+pub fn canonical_command(config: &SlabConfig, methods: &[Method]) -> String {
     let m = &config.medium;
     let method = match methods {
-        [one] => one.name(),
+        [one] => one.family(),
         _ => "all",
     };
     let mut s = format!(
@@ -178,11 +175,11 @@ pub fn canonical_command(config: &SlabConfig, methods: &[SlabMethod]) -> String 
 }
 
 /// The methods of `methods` that trace photons, in order: the payload's sections.
-fn tracing(methods: &[SlabMethod]) -> Vec<SlabMethod> {
+fn tracing(methods: &[Method]) -> Vec<Method> {
     methods
         .iter()
         .copied()
-        .filter(|&m| m != SlabMethod::Dipole)
+        .filter(|&m| m != Method::Dipole)
         .collect()
 }
 
@@ -264,14 +261,14 @@ pub fn decode_tally(bytes: &[u8], empty: &RadialTally) -> Option<RadialTally> {
 
 /// The header of shard `shard` of the run.
 #[must_use]
-pub fn header(config: &SlabConfig, methods: &[SlabMethod], shard: ShardSpec) -> Header {
+pub fn header(config: &SlabConfig, methods: &[Method], shard: ShardSpec) -> Header {
     let run = run_description(config, methods);
     let total = chunk_count(config.photons);
     let range = shard.chunks(total);
-    let empty = SlabRun::new(config, SlabMethod::MonteCarlo).empty();
+    let empty = SlabRun::new(config, Method::MonteCarlo).empty();
     Header {
         tool: tool(),
-        kind: KIND.to_string(),
+        kind: Kind::Slab,
         command: canonical_command(config, methods),
         run_hash: format!("{:016x}", fnv1a64(run.to_string().as_bytes())),
         run,
@@ -296,17 +293,17 @@ pub fn header(config: &SlabConfig, methods: &[SlabMethod], shard: ShardSpec) -> 
     }
 }
 
-/// Runs shard `shard` of the run (`config`, `methods`) on `runner` and writes its partial
+/// Runs shard `shard` of the run (`config`, `methods`) on `pool` and writes its partial
 /// to `path` (atomically: see the module docs). Returns the header written.
 ///
 /// # Errors
 /// [`ShardError::Io`] if the file cannot be written (no file is left under `path`).
 pub fn write_partial(
     config: &SlabConfig,
-    methods: &[SlabMethod],
+    methods: &[Method],
     shard: ShardSpec,
     path: &Path,
-    runner: &Runner,
+    pool: &Pool,
     quiet: bool,
 ) -> Result<(Header, Trailer), ShardError> {
     let header = header(config, methods, shard);
@@ -326,14 +323,14 @@ pub fn write_partial(
     let mut record = Vec::with_capacity(header.payload.record_bytes as usize);
     for &method in methods {
         let started = Instant::now();
-        if method != SlabMethod::Dipole {
+        if method != Method::Dipole {
             let run = SlabRun::new(config, method);
             let bar = progress_bar(
                 header.units.shard,
-                &method.label(),
+                &crate::experiment::slab::label(method),
                 quiet || header.units.shard == 0,
             );
-            runner.run_chunks(
+            pool.run_chunks(
                 config.photons,
                 range.clone(),
                 &bar,
@@ -364,7 +361,7 @@ pub fn write_partial(
 pub fn merge(
     partials: &[Partial],
     order: &[usize],
-) -> Result<(SlabConfig, Vec<SlabMethod>, Vec<SlabResult>), ShardError> {
+) -> Result<(SlabConfig, Vec<Method>, Vec<SlabResult>), ShardError> {
     let first = partials
         .first()
         .ok_or_else(|| ShardError::Refused("cannot merge: no partial files given".to_string()))?;
@@ -373,7 +370,7 @@ pub fn merge(
     let traced = tracing(&methods);
     let runs: Vec<SlabRun> = traced.iter().map(|&m| SlabRun::new(&config, m)).collect();
     let empty = runs.first().map_or_else(
-        || SlabRun::new(&config, SlabMethod::MonteCarlo).empty(),
+        || SlabRun::new(&config, Method::MonteCarlo).empty(),
         SlabRun::empty,
     );
     let expected = header(&config, &methods, first.header.shard).payload;
@@ -385,7 +382,7 @@ pub fn merge(
         let name = checked.path.display();
         let refuse = |m: String| ShardError::Refused(format!("{name}: {m}"));
         let h = &checked.header;
-        if h.kind != KIND
+        if h.kind != Kind::Slab
             || h.payload.sections != expected.sections
             || h.payload.record_bytes != expected.record_bytes
         {
@@ -433,7 +430,7 @@ pub fn merge(
         .iter()
         .zip(&seconds)
         .map(|(&method, &secs)| {
-            if method == SlabMethod::Dipole {
+            if method == Method::Dipole {
                 let run = SlabRun::new(&config, method);
                 run.finish(&run.empty(), secs)
             } else {
@@ -448,6 +445,7 @@ pub fn merge(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use sss_kernel::hybrid::SourcePlacement;
 
     fn config() -> SlabConfig {
         SlabConfig {
@@ -462,7 +460,7 @@ mod tests {
     #[test]
     fn records_round_trip_bit_for_bit() {
         let c = config();
-        let run = SlabRun::new(&c, SlabMethod::Hybrid(SourcePlacement::Paper));
+        let run = SlabRun::new(&c, Method::Hybrid(SourcePlacement::Paper));
         let tally = run.chunk(1);
         let mut bytes = Vec::new();
         encode_tally(&tally, &mut bytes);
@@ -475,12 +473,12 @@ mod tests {
     fn the_run_description_gives_the_run_back() {
         let c = config();
         for methods in [
-            vec![SlabMethod::MonteCarlo],
-            vec![SlabMethod::Hybrid(SourcePlacement::Nearest)],
+            vec![Method::MonteCarlo],
+            vec![Method::Hybrid(SourcePlacement::Nearest)],
             vec![
-                SlabMethod::MonteCarlo,
-                SlabMethod::Hybrid(SourcePlacement::Paper),
-                SlabMethod::Dipole,
+                Method::MonteCarlo,
+                Method::Hybrid(SourcePlacement::Paper),
+                Method::Dipole,
             ],
         ] {
             let (c2, m2) = run_from_description(&run_description(&c, &methods)).unwrap();

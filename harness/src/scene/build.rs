@@ -1,243 +1,31 @@
-//! Scenes in TOML: camera, lights, occluders, surface, material and render settings,
-//! parsed with serde and validated into a [`render::Scene`](crate::render::Scene).
-//!
-//! Every error is one line naming the file, the bad value and what was expected (TOML
-//! syntax errors name the line). Unknown keys are errors, so a typo cannot pass
-//! silently. An example with every key:
-//!
-//! ```toml
-//! [camera]
-//! kind = "pinhole"            # or "orthographic" (position, direction, up, width)
-//! position = [0, 2, 18]
-//! look_at = [0, 0, 0]
-//! up = [0, 1, 0]
-//! fov_deg = 26                # horizontal field of view
-//! resolution = [256, 256]     # box pixel filter
-//!
-//! [[light]]
-//! kind = "point"              # radiant intensity I [W/sr], scalar or [r, g, b]
-//! position = [8, 10, 12]
-//! intensity = 300
-//!
-//! [[light]]
-//! kind = "directional"        # propagation direction, irradiance E [W/m²]
-//! direction = [0, -1, 0]
-//! irradiance = 1.0
-//!
-//! [[occluder]]                # blocks light rays only, never camera rays
-//! kind = "half_plane"         # or "parallelogram" (corner, u, v), or "grid"
-//! origin = [0, 0, 5]          #   (corner, u, v, cells = [nu, nv], bar = 0.2)
-//! normal = [0, 0, 1]
-//! inward = [-1, 0, 0]
-//!
-//! [surface]
-//! kind = "halfspace"          # or "slab" (thickness), "wedge" (angle_deg), or "mesh":
-//!                             #   path = "out/meshes/bunny.obj" (OBJ/PLY/OFF, relative to
-//!                             #   the working directory) or builtin = "bunny"; scale
-//!                             #   (about the origin, default 1), translate = [x, y, z],
-//!                             #   normals = "flat", distance = "exact" (the BVH's
-//!                             #   exact core test and closest point) or "vertices"
-//!                             #   (the paper's nearest-vertex k-d tree, for comparison)
-//!
-//! [material]
-//! preset = "marble"           # Jensen et al. 2001 (mm⁻¹, η = 1.3, g = 0), or give
-//! mm_per_unit = 1.0           #   sigma_a, sigma_s (scalar or [r, g, b]), g, eta
-//! ks = 0.5                    # Phong gloss weight (times F_r) and exponent
-//! exponent = 80
-//!
-//! [render]
-//! method = "hybrid"           # mc | hybrid | jensen | jensen-at-entry
-//! placement = "paper"         # or "nearest" (hybrid)
-//! spp = 16
-//! seed = 1
-//! max_events = 100000
-//! shadow_roulette = 0.1       # transmittance floor of the shadow rays' (unbiased)
-//!                             #   Russian roulette; 0 = exact connections
-//! transport = "exact"         # at eta = 1: light through the medium is attenuated and
-//!                             #   paths that leave it may re-enter; "straight": the
-//!                             #   medium blocks light, a path that leaves ends
-//! ```
-//!
-//! A preset's σ are per millimetre; `mm_per_unit` (default 1) is the length of one scene
-//! unit in mm, so σ_scene = σ_mm · mm_per_unit. `eta` may override the preset's 1.3.
+//! Validation of a scene file into a [`Scene`]: every error one line naming the file,
+//! the bad value and what was expected.
 
 // NaN handling is deliberate: `!(x > 0.0)` is true for NaN, which is the point.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use std::path::Path;
-
-use serde::Deserialize;
 use sss_kernel::geometry::{HalfSpace, Slab, Wedge};
-use sss_kernel::hybrid::SourcePlacement;
 use sss_kernel::{Medium, Vec3};
 
+use super::file::{CameraFile, LightFile, MaterialFile, OccluderFile, RenderFile, Rgb, SceneFile, SurfaceFile};
+use super::{shadow_roulette, MAX_RESOLUTION};
+use crate::method::{Method, Placement, SingleScatter};
 use crate::mesh::{builtin, Mesh};
 use crate::render::geometry::SceneSurface;
 use crate::render::material::{preset, preset_names, PRESET_ETA};
 use crate::render::mesh_geometry::MeshGeometry;
 use crate::render::{
-    Camera, Gloss, Light, Lights, Material, Occluder, Projection, RenderMethod, RenderSettings,
-    Scene, ShadowRoulette, SingleScatter, Transport,
+    Camera, Gloss, Light, Lights, Material, Occluder, Projection, RenderSettings, Scene,
 };
 
-/// The largest accepted image side in pixels.
-pub const MAX_RESOLUTION: u32 = 16_384;
-
-/// A scalar or an RGB triple.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
-#[serde(untagged)]
-pub enum Rgb {
-    /// The same value in every channel.
-    Scalar(f64),
-    /// One value per channel.
-    Triple([f64; 3]),
-}
-
-impl Rgb {
-    fn channels(self) -> [f64; 3] {
-        match self {
-            Self::Scalar(v) => [v; 3],
-            Self::Triple(t) => t,
-        }
-    }
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SceneFile {
-    camera: CameraFile,
-    #[serde(default, rename = "light")]
-    lights: Vec<LightFile>,
-    #[serde(default, rename = "occluder")]
-    occluders: Vec<OccluderFile>,
-    surface: SurfaceFile,
-    material: MaterialFile,
-    #[serde(default)]
-    render: RenderFile,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-enum CameraFile {
-    Pinhole {
-        position: [f64; 3],
-        look_at: [f64; 3],
-        #[serde(default = "default_up")]
-        up: [f64; 3],
-        fov_deg: f64,
-        resolution: [u32; 2],
-    },
-    Orthographic {
-        position: [f64; 3],
-        direction: [f64; 3],
-        #[serde(default = "default_up")]
-        up: [f64; 3],
-        width: f64,
-        resolution: [u32; 2],
-    },
-}
-
-fn default_up() -> [f64; 3] {
-    [0.0, 1.0, 0.0]
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-enum LightFile {
-    Point {
-        position: [f64; 3],
-        intensity: Rgb,
-    },
-    Directional {
-        direction: [f64; 3],
-        irradiance: Rgb,
-    },
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-enum OccluderFile {
-    Parallelogram {
-        corner: [f64; 3],
-        u: [f64; 3],
-        v: [f64; 3],
-    },
-    HalfPlane {
-        origin: [f64; 3],
-        normal: [f64; 3],
-        inward: [f64; 3],
-    },
-    Grid {
-        corner: [f64; 3],
-        u: [f64; 3],
-        v: [f64; 3],
-        cells: [u32; 2],
-        bar: f64,
-    },
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-enum SurfaceFile {
-    #[serde(alias = "half_space")]
-    Halfspace,
-    Slab {
-        thickness: f64,
-    },
-    Wedge {
-        angle_deg: f64,
-    },
-    Mesh {
-        path: Option<String>,
-        builtin: Option<String>,
-        #[serde(default = "default_scale")]
-        scale: f64,
-        #[serde(default)]
-        translate: [f64; 3],
-        #[serde(default = "default_normals")]
-        normals: String,
-        distance: Option<String>,
-    },
-}
-
-fn default_scale() -> f64 {
-    1.0
-}
-
-fn default_normals() -> String {
-    "flat".to_string()
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct MaterialFile {
-    preset: Option<String>,
-    mm_per_unit: Option<f64>,
-    sigma_a: Option<Rgb>,
-    sigma_s: Option<Rgb>,
-    g: Option<f64>,
-    eta: Option<f64>,
-    #[serde(default)]
-    ks: f64,
-    #[serde(default = "default_exponent")]
-    exponent: f64,
-}
-
-fn default_exponent() -> f64 {
-    50.0
-}
-
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RenderFile {
-    method: Option<String>,
-    placement: Option<String>,
-    spp: Option<u32>,
-    seed: Option<u64>,
-    max_events: Option<u32>,
-    shadow_roulette: Option<f64>,
-    transport: Option<String>,
-}
+/// The methods a scene may name (every one but the dipole's closed form).
+const RENDER_METHODS: [Method; 5] = [
+    Method::MonteCarlo,
+    Method::Hybrid(Placement::Paper),
+    Method::Hybrid(Placement::Nearest),
+    Method::Jensen(SingleScatter::Connected),
+    Method::Jensen(SingleScatter::AtEntry),
+];
 
 /// A one-line error with the file's name in front.
 fn bad(file: &str, message: impl std::fmt::Display) -> String {
@@ -303,46 +91,7 @@ fn resolution(file: &str, r: [u32; 2]) -> Result<(u32, u32), String> {
     Ok((r[0], r[1]))
 }
 
-/// The line (1-based) of byte `offset` in `text`.
-fn line_of(text: &str, offset: usize) -> usize {
-    text[..offset.min(text.len())].matches('\n').count() + 1
-}
-
-/// Parses and validates a scene from TOML `text`; `name` labels errors and headers.
-///
-/// # Errors
-/// A one-line message naming the bad value (or the TOML line) and what was expected.
-pub fn parse_scene(name: &str, text: &str) -> Result<Scene, String> {
-    let file: SceneFile = toml::from_str(text).map_err(|e| {
-        let message = e.message().replace('\n', " ");
-        match e.span() {
-            Some(span) => bad(
-                name,
-                format!("line {}: {}", line_of(text, span.start), message.trim()),
-            ),
-            None => bad(name, message.trim()),
-        }
-    })?;
-    build(name, file)
-}
-
-/// Reads, parses and validates the scene file at `path`.
-///
-/// # Errors
-/// A one-line message: unreadable file, TOML error, or invalid value.
-pub fn load_scene(path: &Path) -> Result<Scene, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read scene {}: {e}", path.display()))?;
-    let mut scene = parse_scene(&path.display().to_string(), &text)?;
-    scene.name = path
-        .file_stem()
-        .and_then(|s| s.to_str())
-        .unwrap_or("scene")
-        .to_string();
-    Ok(scene)
-}
-
-fn build(name: &str, file: SceneFile) -> Result<Scene, String> {
+pub(super) fn build(name: &str, file: SceneFile) -> Result<Scene, String> {
     let camera = match file.camera {
         CameraFile::Pinhole {
             position,
@@ -697,63 +446,14 @@ fn material(name: &str, m: &MaterialFile) -> Result<Material, String> {
     ))
 }
 
-/// The method named `method` (mc | hybrid | jensen | jensen-at-entry) with `placement`
-/// (paper | nearest; hybrid only).
-///
-/// # Errors
-/// A one-line message for an unknown name.
-pub fn method_from_names(method: &str, placement: &str) -> Result<RenderMethod, String> {
-    let placement = match placement {
-        "paper" => SourcePlacement::Paper,
-        "nearest" => SourcePlacement::Nearest,
-        other => {
-            return Err(format!(
-                "unknown placement \"{other}\": expected paper or nearest"
-            ))
-        }
-    };
-    match method {
-        "mc" => Ok(RenderMethod::MonteCarlo),
-        "hybrid" => Ok(RenderMethod::Hybrid(placement)),
-        "jensen" => Ok(RenderMethod::Jensen(SingleScatter::Connected)),
-        "jensen-at-entry" => Ok(RenderMethod::Jensen(SingleScatter::AtEntry)),
-        other => Err(format!(
-            "unknown method \"{other}\": expected mc, hybrid, jensen or jensen-at-entry"
-        )),
-    }
-}
-
-/// The shadow-ray roulette with transmittance floor `floor`.
-///
-/// # Errors
-/// `invalid shadow_roulette = X: expected a number in [0, 1)`.
-pub fn shadow_roulette(floor: f64) -> Result<ShadowRoulette, String> {
-    ShadowRoulette::new(floor as f32)
-        .filter(|_| floor.is_finite())
-        .ok_or_else(|| format!("invalid shadow_roulette = {floor}: expected a number in [0, 1)"))
-}
-
-/// The transport named `name`.
-///
-/// # Errors
-/// `unknown transport "X": expected exact or straight`.
-pub fn transport(name: &str) -> Result<Transport, String> {
-    match name {
-        "exact" => Ok(Transport::Exact),
-        "straight" => Ok(Transport::Straight),
-        other => Err(format!(
-            "unknown transport \"{other}\": expected exact or straight"
-        )),
-    }
-}
-
 fn settings(name: &str, r: &RenderFile) -> Result<RenderSettings, String> {
     let d = RenderSettings::default();
-    let method = method_from_names(
-        r.method.as_deref().unwrap_or("hybrid"),
-        r.placement.as_deref().unwrap_or("paper"),
-    )
-    .map_err(|e| bad(name, e))?;
+    let method = r
+        .method
+        .unwrap_or(d.method)
+        .accepted_in("render method", &RENDER_METHODS)
+        .map_err(|e| bad(name, e))?;
+    let method = r.placement.map_or(method, |p| method.with_placement(p));
     let spp = r.spp.unwrap_or(d.spp);
     if spp == 0 {
         return Err(bad(
@@ -772,10 +472,7 @@ fn settings(name: &str, r: &RenderFile) -> Result<RenderSettings, String> {
         None => d.shadow_roulette,
         Some(floor) => shadow_roulette(floor).map_err(|e| bad(name, e))?,
     };
-    let transport = match r.transport.as_deref() {
-        None => d.transport,
-        Some(t) => transport(t).map_err(|e| bad(name, e))?,
-    };
+    let transport = r.transport.unwrap_or(d.transport);
     Ok(RenderSettings {
         method,
         spp,
@@ -786,88 +483,3 @@ fn settings(name: &str, r: &RenderFile) -> Result<RenderSettings, String> {
     })
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    const GOOD: &str = r#"
-[camera]
-kind = "orthographic"
-position = [0, 0, 10]
-direction = [0, 0, -1]
-width = 5
-resolution = [8, 4]
-
-[[light]]
-kind = "point"
-position = [0, 0, 100]
-intensity = 10000
-
-[[occluder]]
-kind = "half_plane"
-origin = [0, 0, 5]
-normal = [0, 0, 1]
-inward = [-1, 0, 0]
-
-[surface]
-kind = "halfspace"
-
-[material]
-sigma_a = 0.01
-sigma_s = [0.99, 0.99, 0.99]
-
-[render]
-method = "mc"
-spp = 4
-"#;
-
-    #[test]
-    fn a_good_scene_parses() {
-        let s = parse_scene("t.toml", GOOD).unwrap();
-        assert_eq!((s.camera.width, s.camera.height), (8, 4));
-        assert_eq!(s.settings.method, RenderMethod::MonteCarlo);
-        assert!(s.material.grey);
-        assert_eq!(s.lights.occluders.len(), 1);
-    }
-
-    #[test]
-    fn presets_scale_by_mm_per_unit() {
-        let text = GOOD.replace(
-            "sigma_a = 0.01\nsigma_s = [0.99, 0.99, 0.99]",
-            "preset = \"Skimmilk\"\nmm_per_unit = 10",
-        );
-        let s = parse_scene("t.toml", &text).unwrap();
-        assert!((s.material.media[0].sigma_a() - 0.014).abs() < 1e-6);
-        assert!((s.material.media[2].sigma_s() - 19.0).abs() < 1e-4);
-        assert_eq!(s.material.media[0].eta(), 1.3);
-        assert!(!s.material.grey);
-    }
-
-    #[test]
-    fn bad_scenes_give_one_line_errors() {
-        let cases = [
-            (GOOD.replace("sigma_a = 0.01", "sigma_a = -0.01"), "sigma_a"),
-            (GOOD.replace("sigma_a = 0.01", "sigma_a = nan"), "sigma_a"),
-            (GOOD.replace("spp = 4", "spp = 0"), "spp"),
-            (
-                GOOD.replace("kind = \"halfspace\"", "kind = \"torus\""),
-                "line",
-            ),
-            (GOOD.replace("width = 5", "width = 5\nzoom = 2"), "zoom"),
-            (
-                GOOD.replace(
-                    "sigma_a = 0.01\nsigma_s = [0.99, 0.99, 0.99]",
-                    "preset = \"jelly\"",
-                ),
-                "jelly",
-            ),
-            (GOOD.replace("method = \"mc\"", "method = \"pt\""), "pt"),
-            ("[camera".to_string(), "line 1"),
-        ];
-        for (text, needle) in cases {
-            let e = parse_scene("t.toml", &text).unwrap_err();
-            assert!(!e.contains('\n'), "{e}");
-            assert!(e.contains(needle), "{needle}: {e}");
-        }
-    }
-}

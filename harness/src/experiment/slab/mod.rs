@@ -39,117 +39,32 @@
 use std::time::Instant;
 
 use indicatif::ProgressBar;
-use sss_kernel::dipole::{Dipole, DipolePair};
-use sss_kernel::frame::Frame;
+use sss_kernel::dipole::Dipole;
 use sss_kernel::geometry::HalfSpace;
-use sss_kernel::hybrid::{IsotropicSource, SourcePlacement};
-use sss_kernel::rng::{stream, unit_f32, unit_f64};
-use sss_kernel::walk::{photon_walk, Ledger, Method, Outcome, PathStart, Tally, WalkConfig};
-use sss_kernel::{Medium, Vec3};
+use sss_kernel::hybrid::SourcePlacement;
+use sss_kernel::rng::stream;
+use sss_kernel::walk::{photon_walk, Outcome, PathStart, WalkConfig};
+use sss_kernel::Medium;
 
-use crate::parallel::{chunk_range, Merge, Runner};
+use crate::ledger::LedgerTotals;
+use crate::method::Method;
+use crate::parallel::{chunk_range, progress_bar, Pool};
 use crate::stats::mean_and_stderr;
+
+mod report;
+mod tally;
+
+pub use report::{csv, figure, json, table};
+pub use tally::{ring_integrals, RadialTally, Rings};
+use tally::{sample_nearest, PhotonRecord};
 
 /// Surface points sampled per switched photon with the `nearest` placement.
 pub const NEAREST_SAMPLES: usize = 4;
 
-/// The bands of the acceptance criteria, in units of ℓ': ring averages pooled
+/// The acceptance bands of E1, in units of ℓ': ring averages pooled
 /// over [0.2, 0.5), [0.5, 1), [1, 2), [2, 3), [3, 5) ℓ'.
 pub const ACCEPTANCE_BANDS: [(f64, f64); 5] =
     [(0.2, 0.5), (0.5, 1.0), (1.0, 2.0), (2.0, 3.0), (3.0, 5.0)];
-
-/// Which estimator of R(r) to run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum SlabMethod {
-    /// Pure Monte Carlo (implicit absorption with roulette).
-    MonteCarlo,
-    /// The hybrid method with the given source placement.
-    Hybrid(SourcePlacement),
-    /// The Jensen dipole, closed form (no photons).
-    Dipole,
-}
-
-impl SlabMethod {
-    /// The method's name in the JSON and on the command line: `mc`, `hybrid`, `dipole`.
-    #[must_use]
-    pub const fn name(self) -> &'static str {
-        match self {
-            Self::MonteCarlo => "mc",
-            Self::Hybrid(_) => "hybrid",
-            Self::Dipole => "dipole",
-        }
-    }
-
-    /// The hybrid's source placement (`None` for the others).
-    #[must_use]
-    pub const fn placement(self) -> Option<SourcePlacement> {
-        match self {
-            Self::Hybrid(p) => Some(p),
-            _ => None,
-        }
-    }
-
-    /// A label for tables and plots: `mc`, `hybrid (paper)`, `dipole`.
-    #[must_use]
-    pub fn label(self) -> String {
-        match self {
-            Self::Hybrid(p) => format!("hybrid ({})", p.name()),
-            other => other.name().to_string(),
-        }
-    }
-}
-
-/// The radial histogram: `bins` rings of width `dr` around the origin.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Rings {
-    /// Ring width Δr (> 0, finite), in the medium's length unit.
-    pub dr: f64,
-    /// Number of rings (≥ 1).
-    pub bins: usize,
-}
-
-impl Rings {
-    /// The inner radius of ring `i`, iΔr (also the outer radius of ring i − 1).
-    #[must_use]
-    pub fn edge(&self, i: usize) -> f64 {
-        i as f64 * self.dr
-    }
-
-    /// The centre of ring `i`, (i + ½)Δr.
-    #[must_use]
-    pub fn centre(&self, i: usize) -> f64 {
-        (i as f64 + 0.5) * self.dr
-    }
-
-    /// The area of ring `i`, π((i+1)² − i²)Δr² = π(2i + 1)Δr².
-    #[must_use]
-    pub fn area(&self, i: usize) -> f64 {
-        std::f64::consts::PI * (2.0 * i as f64 + 1.0) * self.dr * self.dr
-    }
-
-    /// The ring containing radius `r` ≥ 0, `None` beyond the last ring (or for NaN).
-    #[must_use]
-    pub fn index(&self, r: f64) -> Option<usize> {
-        let x = r / self.dr;
-        if x >= 0.0 && x < self.bins as f64 {
-            Some((x as usize).min(self.bins - 1))
-        } else {
-            None
-        }
-    }
-
-    /// The rings whose centres lie in `[lo, hi)`, as an index range (possibly empty).
-    #[must_use]
-    pub fn within(&self, lo: f64, hi: f64) -> std::ops::Range<usize> {
-        let first = (0..self.bins)
-            .find(|&i| self.centre(i) >= lo)
-            .unwrap_or(self.bins);
-        let end = (first..self.bins)
-            .find(|&i| self.centre(i) >= hi)
-            .unwrap_or(self.bins);
-        first..end
-    }
-}
 
 /// What E1 runs on.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -166,147 +81,12 @@ pub struct SlabConfig {
     pub max_events: u32,
 }
 
-/// The energy ledgers of many photons, summed in f64 (see `sss_kernel::walk::Ledger`).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct LedgerTotals {
-    /// Weight that entered.
-    pub incident: f64,
-    /// Weight that left through the surface.
-    pub exited: f64,
-    /// Weight absorbed.
-    pub absorbed: f64,
-    /// Weight handed to the dipole (hybrid).
-    pub dipole: f64,
-    /// Weight left in truncated paths.
-    pub truncated: f64,
-    /// Net weight removed by roulette (zero in expectation).
-    pub roulette: f64,
-    /// The largest |imbalance| / incident of any one photon.
-    pub max_photon_imbalance: f64,
-}
-
-impl LedgerTotals {
-    /// Adds one photon's ledger.
-    pub fn add(&mut self, ledger: &Ledger) {
-        self.incident += ledger.incident;
-        self.exited += ledger.exited;
-        self.absorbed += ledger.absorbed;
-        self.dipole += ledger.dipole;
-        self.truncated += ledger.truncated;
-        self.roulette += ledger.roulette;
-        let relative = ledger.imbalance().abs() / ledger.incident.max(f64::MIN_POSITIVE);
-        self.max_photon_imbalance = self.max_photon_imbalance.max(relative);
-    }
-
-    /// `incident − (exited + absorbed + dipole + truncated + roulette)`: 0 to rounding.
-    #[must_use]
-    pub fn imbalance(&self) -> f64 {
-        self.incident - (self.exited + self.absorbed + self.dipole + self.truncated + self.roulette)
-    }
-}
-
-impl Merge for LedgerTotals {
-    fn merge(&mut self, other: &Self) {
-        self.incident += other.incident;
-        self.exited += other.exited;
-        self.absorbed += other.absorbed;
-        self.dipole += other.dipole;
-        self.truncated += other.truncated;
-        self.roulette += other.roulette;
-        self.max_photon_imbalance = self.max_photon_imbalance.max(other.max_photon_imbalance);
-    }
-}
-
 /// Per-photon ledger tolerance checked by a debug assertion: the kernel's books balance
 /// to f64 rounding of f32 weights, orders of magnitude below this.
 const LEDGER_TOLERANCE: f64 = 1e-9;
 
-/// Sums of per-photon contributions: the tally of one chunk, and of a whole run.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RadialTally {
-    /// Photons tallied.
-    pub photons: u64,
-    /// Σ over photons of each photon's contribution to ring i.
-    pub sum: Vec<f64>,
-    /// Σ over photons of the square of each photon's contribution to ring i.
-    pub sum_sq: Vec<f64>,
-    /// Σ of each photon's diffuse reflectance (all radii).
-    pub total: f64,
-    /// Σ of its squares.
-    pub total_sq: f64,
-    /// Σ and Σ² of each photon's contribution to each band (rings pooled).
-    pub band_sum: Vec<f64>,
-    /// See `band_sum`.
-    pub band_sum_sq: Vec<f64>,
-    /// Σ of scattering events.
-    pub events: u64,
-    /// Photons that ended truncated.
-    pub truncated: u64,
-    /// The summed energy ledger.
-    pub ledger: LedgerTotals,
-}
-
-impl RadialTally {
-    /// An empty tally for `bins` rings and `bands` bands.
-    #[must_use]
-    pub fn new(bins: usize, bands: usize) -> Self {
-        Self {
-            photons: 0,
-            sum: vec![0.0; bins],
-            sum_sq: vec![0.0; bins],
-            total: 0.0,
-            total_sq: 0.0,
-            band_sum: vec![0.0; bands],
-            band_sum_sq: vec![0.0; bands],
-            events: 0,
-            truncated: 0,
-            ledger: LedgerTotals::default(),
-        }
-    }
-}
-
-impl Merge for RadialTally {
-    fn merge(&mut self, other: &Self) {
-        self.photons += other.photons;
-        for (a, b) in self.sum.iter_mut().zip(&other.sum) {
-            *a += b;
-        }
-        for (a, b) in self.sum_sq.iter_mut().zip(&other.sum_sq) {
-            *a += b;
-        }
-        self.total += other.total;
-        self.total_sq += other.total_sq;
-        for (a, b) in self.band_sum.iter_mut().zip(&other.band_sum) {
-            *a += b;
-        }
-        for (a, b) in self.band_sum_sq.iter_mut().zip(&other.band_sum_sq) {
-            *a += b;
-        }
-        self.events += other.events;
-        self.truncated += other.truncated;
-        self.ledger.merge(&other.ledger);
-    }
-}
-
-/// What one photon's walk reported: its exit, or its isotropic source (the kernel's
-/// [`Tally`] for one walk; post-processed after the walk returns).
-#[derive(Clone, Copy, Debug, Default)]
-struct PhotonRecord {
-    exit: Option<(Vec3, f32)>,
-    source: Option<IsotropicSource>,
-}
-
-impl Tally for PhotonRecord {
-    fn exit(&mut self, point: Vec3, _direction: Vec3, weight: f32) {
-        self.exit = Some((point, weight));
-    }
-    fn switch(&mut self, source: &IsotropicSource) {
-        self.source = Some(*source);
-    }
-}
-
-/// One band of pooled rings, in length units.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// One band of pooled rings, in length units (its JSON: `from`, `to`, `R`, `R_stderr`).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Band {
     /// Inner radius (inclusive), length units.
     pub from: f64,
@@ -314,16 +94,20 @@ pub struct Band {
     pub to: f64,
     /// Ring-area-weighted mean of R over the band's rings (rings whose centres lie in
     /// [from, to)), per unit area per incident photon.
+    #[serde(rename = "R")]
     pub value: f64,
     /// Its standard error (from per-photon band contributions; 0 for the dipole).
+    #[serde(rename = "R_stderr")]
     pub stderr: f64,
 }
 
-/// The result of one method on E1.
+/// The result of one method on E1 (its JSON: [`json`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SlabResult {
-    /// The method.
-    pub method: SlabMethod,
+    /// The method: [`Method::MonteCarlo`], [`Method::Hybrid`] or [`Method::Dipole`].
+    pub method: Method,
+    /// The medium.
+    pub medium: Medium,
     /// Photons traced (0 for the dipole).
     pub photons: u64,
     /// The seed.
@@ -357,7 +141,7 @@ pub struct SlabResult {
 /// Everything a chunk needs, computed once per run.
 pub struct SlabRun {
     config: SlabConfig,
-    method: SlabMethod,
+    method: Method,
     walk: WalkConfig,
     start: PathStart,
     specular: f32,
@@ -369,15 +153,11 @@ pub struct SlabRun {
 impl SlabRun {
     /// Prepares `method` on `config`.
     #[must_use]
-    pub fn new(config: &SlabConfig, method: SlabMethod) -> Self {
+    pub fn new(config: &SlabConfig, method: Method) -> Self {
         let (start, specular) = PathStart::pencil_beam(config.medium.eta());
-        let walk_method = match method {
-            SlabMethod::Hybrid(placement) => Method::Hybrid(placement),
-            SlabMethod::MonteCarlo | SlabMethod::Dipole => Method::MonteCarlo,
-        };
         let walk = WalkConfig {
             max_events: config.max_events,
-            ..WalkConfig::with_method(walk_method)
+            ..WalkConfig::with_method(method.walk().unwrap_or_default())
         };
         let mfp = f64::from(config.medium.transport_mfp());
         let bands = ACCEPTANCE_BANDS
@@ -407,7 +187,7 @@ impl SlabRun {
     #[must_use]
     pub fn chunk(&self, chunk: u64) -> RadialTally {
         let mut tally = self.empty();
-        if self.method == SlabMethod::Dipole {
+        if !self.method.traces_paths() {
             return tally;
         }
         let rings = self.config.rings;
@@ -451,7 +231,7 @@ impl SlabRun {
                 let photon_total = w * pair.total();
                 tally.total += photon_total;
                 tally.total_sq += photon_total * photon_total;
-                match source_placement(self.method) {
+                match self.method.placement().unwrap_or_default() {
                     SourcePlacement::Paper => {
                         ring_integrals(&pair, &rings, &mut tails, &mut contribution);
                         for c in &mut contribution {
@@ -513,7 +293,7 @@ impl SlabRun {
         let rings = self.config.rings;
         let r: Vec<f64> = (0..rings.bins).map(|i| rings.centre(i)).collect();
         let specular = f64::from(self.specular);
-        if self.method == SlabMethod::Dipole {
+        if !self.method.traces_paths() {
             return self.finish_dipole(r, seconds);
         }
         let n = tally.photons;
@@ -547,6 +327,7 @@ impl SlabRun {
             .collect();
         SlabResult {
             method: self.method,
+            medium: self.config.medium,
             photons: n,
             seed: self.config.seed,
             rings,
@@ -598,6 +379,7 @@ impl SlabRun {
             .collect();
         SlabResult {
             method: self.method,
+            medium: self.config.medium,
             photons: 0,
             seed: self.config.seed,
             rings,
@@ -616,80 +398,82 @@ impl SlabRun {
     }
 }
 
-fn source_placement(method: SlabMethod) -> SourcePlacement {
-    method.placement().unwrap_or_default()
-}
-
-/// The exact ring integrals of a unit-power pair centred on the origin:
-/// `ring[i] = T(r_i) − T(r_{i+1})` with the tails `T(r) = ∫_r^∞ pair 2πr dr =
-/// pair.total() · pair.ccdf(r)` at the ring edges (module docs). `tails` has `bins + 1` entries, `ring` has `bins`.
-pub fn ring_integrals(pair: &DipolePair, rings: &Rings, tails: &mut [f64], ring: &mut [f64]) {
-    // T(r) = total · P(R ≥ r): the kernel's complementary CDF is accurate in the tail
-    // and costs one sqrt and one exp per term (`pair.ring(r, ∞)` is the same integral).
-    let total = pair.total();
-    for (j, t) in tails.iter_mut().enumerate() {
-        *t = total * pair.ccdf(rings.edge(j));
-    }
-    for (i, c) in ring.iter_mut().enumerate() {
-        // Tails decrease with r; clamp a rounding-level negative difference to 0.
-        *c = (tails[i] - tails[i + 1]).max(0.0);
-    }
-}
-
-/// The `nearest` placement's surface samples: [`NEAREST_SAMPLES`] points at radii drawn
-/// from the pair's exact radial sampler around the source's centre, uniform in azimuth
-/// (in the tangent plane of the centre's normal), each carrying `photon_total / K`.
-/// Returns `(ring, value)` pairs with distinct rings (samples beyond the last ring are
-/// dropped: they count in `rd_total` only).
-fn sample_nearest(
-    source: &IsotropicSource,
-    pair: &DipolePair,
-    rings: &Rings,
-    photon_total: f64,
-    rng: &mut sss_kernel::rng::Stream,
-) -> Vec<(usize, f64)> {
-    let frame = Frame::from_direction_or_z(source.normal);
-    let share = photon_total / NEAREST_SAMPLES as f64;
-    let wide = |v: Vec3| [f64::from(v.x), f64::from(v.y), f64::from(v.z)];
-    let (centre, t, b) = (
-        wide(source.centre),
-        wide(frame.tangent),
-        wide(frame.bitangent),
-    );
-    let mut hits: Vec<(usize, f64)> = Vec::with_capacity(NEAREST_SAMPLES);
-    for _ in 0..NEAREST_SAMPLES {
-        let (xi_term, xi_radius) = (unit_f32(rng), unit_f32(rng));
-        let phi = std::f64::consts::TAU * unit_f64(rng);
-        let radius = f64::from(pair.sample_radius_only(xi_term, xi_radius));
-        let (cos, sin) = (libm::cos(phi) * radius, libm::sin(phi) * radius);
-        let point: [f64; 3] = core::array::from_fn(|k| centre[k] + (t[k] * cos + b[k] * sin));
-        let distance = libm::sqrt(point[0] * point[0] + point[1] * point[1] + point[2] * point[2]);
-        if let Some(i) = rings.index(distance) {
-            match hits.iter_mut().find(|(j, _)| *j == i) {
-                Some(hit) => hit.1 += share,
-                None => hits.push((i, share)),
-            }
-        }
-    }
-    hits
-}
-
-/// Runs `method` on `config` on `runner`, advancing `progress` per chunk.
+/// Runs `method` on `config` on `pool`, advancing `progress` per chunk.
 #[must_use]
 pub fn run_slab(
     config: &SlabConfig,
-    method: SlabMethod,
-    runner: &Runner,
+    method: Method,
+    pool: &Pool,
     progress: &ProgressBar,
 ) -> SlabResult {
     let started = Instant::now();
     let run = SlabRun::new(config, method);
-    let tally = if method == SlabMethod::Dipole {
-        run.empty()
+    let tally = if method.traces_paths() {
+        pool.run(config.photons, progress, run.empty(), |k| run.chunk(k))
     } else {
-        runner.run(config.photons, progress, run.empty(), |k| run.chunk(k))
+        run.empty()
     };
     run.finish(&tally, started.elapsed().as_secs_f64())
+}
+
+/// The methods E1 runs: pure Monte Carlo, the hybrid (either placement) and the dipole.
+#[must_use]
+pub fn accepts(method: Method) -> bool {
+    matches!(
+        method,
+        Method::MonteCarlo | Method::Hybrid(_) | Method::Dipole
+    )
+}
+
+/// A whole E1 run: its configuration and the methods, in output order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SlabPlan {
+    /// What to run on.
+    pub config: SlabConfig,
+    /// The methods, in output order (each [`accepts`]).
+    pub methods: Vec<Method>,
+}
+
+/// Runs the plan's methods in order on `pool`, each with its own progress bar (hidden
+/// with `quiet`).
+///
+/// # Errors
+/// [`ExperimentError::Invalid`](super::ExperimentError::Invalid) for a method E1 does
+/// not run (before any work).
+pub fn run(
+    plan: &SlabPlan,
+    pool: &Pool,
+    quiet: bool,
+) -> Result<Vec<SlabResult>, super::ExperimentError> {
+    if let Some(m) = plan.methods.iter().find(|m| !accepts(**m)) {
+        return Err(super::ExperimentError::Invalid(format!(
+            "invalid method = {m}: expected mc, hybrid-paper, hybrid-nearest or dipole"
+        )));
+    }
+    Ok(plan
+        .methods
+        .iter()
+        .map(|&method| {
+            let photons = if method.traces_paths() {
+                plan.config.photons
+            } else {
+                0
+            };
+            let bar = progress_bar(photons, &label(method), quiet || photons == 0);
+            let result = run_slab(&plan.config, method, pool, &bar);
+            bar.finish_and_clear();
+            result
+        })
+        .collect())
+}
+
+/// E1's label of a method in tables and plots: `mc`, `hybrid (paper)`, `dipole`.
+#[must_use]
+pub fn label(method: Method) -> String {
+    match method.placement() {
+        Some(p) => format!("{} ({})", method.family(), p.name()),
+        None => method.family().to_string(),
+    }
 }
 
 /// The ratio of two results' band values with its standard error (errors treated as
@@ -763,9 +547,9 @@ mod tests {
             max_events: 100_000,
         };
         for method in [
-            SlabMethod::MonteCarlo,
-            SlabMethod::Hybrid(SourcePlacement::Paper),
-            SlabMethod::Hybrid(SourcePlacement::Nearest),
+            Method::MonteCarlo,
+            Method::Hybrid(SourcePlacement::Paper),
+            Method::Hybrid(SourcePlacement::Nearest),
         ] {
             let run = SlabRun::new(&config, method);
             let a = run.chunk(1);
