@@ -291,18 +291,18 @@ impl Medium {
     pub const fn reduced_albedo(&self) -> f32 {
         self.reduced_albedo
     }
-    /// ℓ = 1 / σt, the mean free path between events [length].
+    /// ℓ = 1 / σt, the mean free path between events \[length\].
     #[must_use]
     pub const fn mean_free_path(&self) -> f32 {
         self.mean_free_path
     }
-    /// ℓ' = 1 / σt', the transport mean free path [length] (Jensen's l_u; **Choice
+    /// ℓ' = 1 / σt', the transport mean free path \[length\] (Jensen's l_u; **Choice
     /// L_mfp** of SPEC §1: the paper's L_mfp).
     #[must_use]
     pub const fn transport_mfp(&self) -> f32 {
         self.transport_mfp
     }
-    /// D = 1 / (3 σt'), the diffusion coefficient [length].
+    /// D = 1 / (3 σt'), the diffusion coefficient \[length\].
     #[must_use]
     pub fn diffusion_coefficient(&self) -> f32 {
         (f64::from(self.transport_mfp) / 3.0) as f32
@@ -327,7 +327,7 @@ impl Medium {
     pub const fn core_depth_factor(&self) -> f32 {
         self.core_depth_factor
     }
-    /// The depth of the isotropic core region, k × ℓ' [length] (SPEC §6).
+    /// The depth of the isotropic core region, k × ℓ' \[length\] (SPEC §6).
     #[must_use]
     pub fn core_depth(&self) -> f32 {
         self.core_depth_factor * self.transport_mfp

@@ -30,7 +30,7 @@ pub const PHOTONS: u32 = 384;
 pub const EXTRA_PHOTONS: u32 = 96;
 /// Eye paths per (geometry, method, medium).
 pub const EYE_PATHS: u32 = 128;
-/// The wedge's opening angle [rad].
+/// The wedge's opening angle \[rad\].
 pub const WEDGE_ANGLE: f32 = 0.3;
 
 /// The base of the walks' seeds; each case adds its own number in the high half.
