@@ -11,8 +11,10 @@
 //! ## The determinism promise (SPEC §8)
 //! For the same inputs and the same seed, every function returns the same bits on every
 //! target (x86_64, aarch64, Cortex-M4F; std or no_std): transcendentals come from `libm`,
-//! sqrt is correctly rounded everywhere, there is no implicit fused multiply-add, and glam
-//! is built with `scalar-math`. A change to the output values for a fixed seed is a
+//! sqrt is correctly rounded everywhere, and there is no implicit fused multiply-add. The
+//! only glam type the kernel computes with is [`Vec3`], which is plain f32 arithmetic on
+//! every target whatever glam's features, so the kernel needs no `scalar-math` and leaves
+//! an embedder's glam SIMD alone. A change to the output values for a fixed seed is a
 //! value-breaking change and is announced in the changelog.
 #![no_std]
 #![forbid(unsafe_code)]
