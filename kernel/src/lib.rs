@@ -39,3 +39,8 @@ pub mod walk;
 pub use glam::Vec3;
 pub use medium::{DiffuseFresnel, Medium, MediumError, MediumParameter};
 pub use rand_core::Rng;
+
+// The README's example runs as a doctest, so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
