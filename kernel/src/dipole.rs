@@ -654,6 +654,44 @@ impl DipolePair {
 /// Built in f64 from the medium's f32 σtr, ℓ', A and α'. 4AD is computed as (4/3)·A·ℓ' in
 /// f64 (not from the f32-rounded D), so that σtr·4AD is the (4/3)A·sqrt(3(1 − α')) of the
 /// closed-form total. If ℓ' overflowed f32 (σt' < 3e−39), 1/σt' is used in f64.
+///
+/// # Example
+/// ```
+/// use sss_kernel::dipole::Dipole;
+/// use sss_kernel::Medium;
+///
+/// let medium = Medium::new(0.01, 1.0, 0.0, 1.3)?; // σa, σs [1/mm], g, η
+/// let dipole = Dipole::new(&medium);
+///
+/// // R_d(r) [1/mm²] falls off with the distance r [mm] from the point of incidence.
+/// assert!(dipole.rd(0.0) > dipole.rd(1.0) && dipole.rd(1.0) > dipole.rd(10.0));
+///
+/// // The closed-form total is the integral of R_d over the whole surface (the ring
+/// // [0, ∞)), to the f32 rounding of the medium's σtr and ℓ'.
+/// let total = dipole.rd_total();
+/// assert!((dipole.rd_ring(0.0, f32::INFINITY) - total).abs() < 1e-6 * total);
+///
+/// // Sampling is exact: R_d(r) over the sample's area density is the same for every
+/// // sample, the total of R_d.
+/// for (xi_term, xi_radius) in [(0.3, 0.6), (0.9, 0.01), (0.1, 0.99)] {
+///     let sample = dipole.sample_radius(xi_term, xi_radius);
+///     let estimate = f64::from(dipole.rd(sample.radius)) / f64::from(sample.area_pdf);
+///     assert!((estimate - total).abs() < 1e-5 * total);
+/// }
+///
+/// // ... and it draws radii with R_d's own distribution: on a 64 × 64 grid of (ξ_term,
+/// // ξ_radius), the share of radii below 2 mm is R_d's share of the disc of radius 2 mm.
+/// let grid = 64;
+/// let below = (0..grid * grid)
+///     .filter(|k| {
+///         let xi = |i: i32| (i as f32 + 0.5) / grid as f32;
+///         dipole.sample_radius_only(xi(k / grid), xi(k % grid)) < 2.0
+///     })
+///     .count();
+/// let share = below as f64 / f64::from(grid * grid);
+/// assert!((share - dipole.rd_ring(0.0, 2.0) / total).abs() < 0.01);
+/// # Ok::<(), sss_kernel::MediumError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dipole {
     pair: DipolePair,

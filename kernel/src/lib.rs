@@ -16,6 +16,34 @@
 //! every target whatever glam's features, so the kernel needs no `scalar-math` and leaves
 //! an embedder's glam SIMD alone. A change to the output values for a fixed seed is a
 //! value-breaking change and is announced in the changelog.
+//!
+//! ## Example
+//! One photon of a pencil beam into a half-space of a forward-scattering medium, traced by
+//! pure Monte Carlo: the same seed gives the same walk, bit for bit, and the walk's energy
+//! ledger accounts for all the light that got in.
+//!
+//! ```
+//! use sss_kernel::geometry::HalfSpace;
+//! use sss_kernel::walk::{photon_walk, PathStart, WalkConfig};
+//! use sss_kernel::{rng, Medium};
+//!
+//! let medium = Medium::new(0.1, 10.0, 0.9, 1.3)?; // σa, σs [1/mm], g, η
+//! // Normal incidence: the Fresnel reflection `specular` stays out, the rest gets in.
+//! let (start, specular) = PathStart::pencil_beam(medium.eta());
+//! let config = WalkConfig::default(); // pure Monte Carlo, implicit absorption
+//! let walk = |seed| {
+//!     // `()` is a tally that records nothing; photon 0 of the stream family `seed`.
+//!     photon_walk(&medium, &HalfSpace, &config, &start, &mut (), &mut rng::stream(seed, 0))
+//! };
+//!
+//! let summary = walk(7);
+//! assert_eq!(summary, walk(7));
+//! let ledger = summary.ledger;
+//! assert!((ledger.incident + f64::from(specular) - 1.0).abs() < 1e-7);
+//! assert!(ledger.imbalance().abs() < 1e-12 * ledger.incident);
+//! assert!(ledger.exited + ledger.absorbed > 0.0);
+//! # Ok::<(), sss_kernel::MediumError>(())
+//! ```
 #![no_std]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]

@@ -105,6 +105,37 @@ impl core::error::Error for MediumError {}
 ///
 /// Construct with [`Medium::new`]; the fields are private so that an invalid medium cannot
 /// exist. All lengths are in the medium's length unit (the inverse of σ's unit).
+///
+/// ```
+/// use sss_kernel::{Medium, MediumError, MediumParameter};
+///
+/// let medium = Medium::new(0.5, 1.5, 0.5, 1.5)?; // σa, σs [1/mm], g, η
+/// assert_eq!(medium.sigma_t(), 2.0); // σa + σs
+/// assert_eq!(medium.albedo(), 0.75); // σs / σt
+/// assert_eq!(medium.mean_free_path(), 0.5); // 1 / σt [mm]
+/// assert_eq!(medium.reduced_sigma_t(), 1.25); // σa + σs (1 − g)
+/// assert_eq!(medium.transport_mfp(), 0.8); // ℓ' = 1 / σt' [mm]
+/// assert_eq!(medium.core_depth(), 0.8); // the hybrid's core depth, 1 × ℓ' by default
+///
+/// // Invalid parameters are rejected, with the parameter and its value.
+/// let error = Medium::new(0.5, 1.5, 1.0, 1.5).unwrap_err();
+/// assert_eq!(
+///     error,
+///     MediumError::Invalid {
+///         parameter: MediumParameter::G,
+///         value: 1.0
+///     }
+/// );
+/// assert_eq!(
+///     error.to_string(),
+///     "invalid g = 1: expected a finite number with -1 < g < 1"
+/// );
+/// assert_eq!(
+///     Medium::new(0.0, 0.0, 0.0, 1.0),
+///     Err(MediumError::ZeroExtinction)
+/// );
+/// # Ok::<(), MediumError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Medium {
     sigma_a: f32,

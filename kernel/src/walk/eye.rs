@@ -115,6 +115,51 @@ impl EyeSummary {
 /// arrived; drawn after the flight, before absorption). On a hybrid switch it adds the
 /// hand-off's L_ud. The walk itself is [`super::photon_walk`]'s, so the same bounds,
 /// outcomes and ledger apply.
+///
+/// # Example
+/// The radiance leaving a half-space straight up under a unit directional light straight
+/// down, by pure Monte Carlo (η = 1, isotropic scattering). At albedo 0.1, single
+/// scattering, α/(8π), is most of it; the higher orders add a few per cent.
+///
+/// ```
+/// use sss_kernel::geometry::HalfSpace;
+/// use sss_kernel::walk::{eye_walk, Connection, LightSample, PathStart, WalkConfig};
+/// use sss_kernel::{rng, Medium, Rng, Vec3};
+///
+/// /// Unit irradiance along −z, attenuated by e^(−σt·depth) on its way down.
+/// struct Overhead {
+///     sigma_t: f32,
+/// }
+///
+/// impl Connection for Overhead {
+///     fn sample_light<R: Rng + ?Sized>(&mut self, point: Vec3, _: &mut R) -> Option<LightSample> {
+///         let value = libm::expf(self.sigma_t * point.z); // point.z ≤ 0 inside
+///         Some(LightSample { direction: Vec3::NEG_Z, value })
+///     }
+/// }
+///
+/// let medium = Medium::new(0.9, 0.1, 0.0, 1.0)?; // σa, σs, g, η
+/// // The camera ray enters at the origin along −z: the same start as a pencil beam.
+/// let (start, _) = PathStart::pencil_beam(medium.eta());
+/// let config = WalkConfig::default();
+/// let mut light = Overhead { sigma_t: medium.sigma_t() };
+/// let paths = 4_000;
+/// let mut radiance = 0.0;
+/// for path in 0..paths {
+///     let mut stream = rng::stream(2, path);
+///     // Pure Monte Carlo never hands off: `()` for the hand-off, and for the tally.
+///     let eye = eye_walk(
+///         &medium, &HalfSpace, &config, &start, &mut light, &mut (), &mut (), &mut stream,
+///     );
+///     assert_eq!(eye.diffuse, 0.0);
+///     assert!(eye.walk.ledger.imbalance().abs() < 1e-12);
+///     radiance += eye.radiance(medium.eta());
+/// }
+/// let radiance = radiance / paths as f64;
+/// let single = f64::from(medium.albedo()) / (8.0 * core::f64::consts::PI);
+/// assert!(radiance > single && radiance < 1.15 * single, "{radiance} vs {single}");
+/// # Ok::<(), sss_kernel::MediumError>(())
+/// ```
 #[allow(clippy::too_many_arguments)] // medium, surface, config, start, three callbacks, rng
 pub fn eye_walk<S, C, H, T, R>(
     medium: &Medium,

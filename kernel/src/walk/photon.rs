@@ -22,6 +22,58 @@ use crate::medium::Medium;
 ///
 /// Returns the events, the outcome and the energy [`Ledger`](super::Ledger), which
 /// balances to rounding. A non-finite or negative start weight is treated as 0.
+///
+/// # Example
+/// The total diffuse reflectance of a half-space of albedo 0.99 under a normally incident
+/// pencil beam, by pure Monte Carlo with a tally that counts the exits; with η = 1 and
+/// isotropic scattering its exact value is 1 − H(1)·sqrt(1 − α) = 0.7527 (Chandrasekhar's
+/// H-function).
+///
+/// ```
+/// use sss_kernel::geometry::HalfSpace;
+/// use sss_kernel::walk::{photon_walk, Outcome, PathStart, Tally, WalkConfig};
+/// use sss_kernel::{rng, Medium, Vec3};
+///
+/// #[derive(Default)]
+/// struct Exits {
+///     count: u32,
+///     weight: f64,
+/// }
+///
+/// impl Tally for Exits {
+///     fn exit(&mut self, _point: Vec3, _direction: Vec3, weight: f32) {
+///         self.count += 1;
+///         self.weight += f64::from(weight);
+///     }
+/// }
+///
+/// let medium = Medium::new(0.01, 0.99, 0.0, 1.0)?; // σa, σs, g, η
+/// let (start, _) = PathStart::pencil_beam(medium.eta());
+/// let config = WalkConfig::default(); // pure Monte Carlo, implicit absorption
+/// let photons = 1_000;
+/// let mut exits = Exits::default();
+/// let (mut exited, mut left) = (0.0, 0);
+/// for photon in 0..photons {
+///     // Photon k draws from its own stream: the result does not depend on the order.
+///     let mut stream = rng::stream(1, photon);
+///     let summary = photon_walk(
+///         &medium,
+///         &HalfSpace,
+///         &config,
+///         &start,
+///         &mut exits,
+///         &mut stream,
+///     );
+///     assert!(summary.ledger.imbalance().abs() < 1e-12);
+///     exited += summary.ledger.exited;
+///     left += u32::from(summary.outcome == Outcome::Exited);
+/// }
+/// // The tally saw what the ledgers booked.
+/// assert_eq!((exits.count, exits.weight), (left, exited));
+/// let reflectance = exits.weight / photons as f64;
+/// assert!((reflectance - 0.7527).abs() < 0.03, "{reflectance}");
+/// # Ok::<(), sss_kernel::MediumError>(())
+/// ```
 pub fn photon_walk<S, T, R>(
     medium: &Medium,
     surface: &S,
