@@ -105,6 +105,37 @@ impl core::error::Error for MediumError {}
 ///
 /// Construct with [`Medium::new`]; the fields are private so that an invalid medium cannot
 /// exist. All lengths are in the medium's length unit (the inverse of σ's unit).
+///
+/// ```
+/// use sss_kernel::{Medium, MediumError, MediumParameter};
+///
+/// let medium = Medium::new(0.5, 1.5, 0.5, 1.5)?; // σa, σs [1/mm], g, η
+/// assert_eq!(medium.sigma_t(), 2.0); // σa + σs
+/// assert_eq!(medium.albedo(), 0.75); // σs / σt
+/// assert_eq!(medium.mean_free_path(), 0.5); // 1 / σt [mm]
+/// assert_eq!(medium.reduced_sigma_t(), 1.25); // σa + σs (1 − g)
+/// assert_eq!(medium.transport_mfp(), 0.8); // ℓ' = 1 / σt' [mm]
+/// assert_eq!(medium.core_depth(), 0.8); // the hybrid's core depth, 1 × ℓ' by default
+///
+/// // Invalid parameters are rejected, with the parameter and its value.
+/// let error = Medium::new(0.5, 1.5, 1.0, 1.5).unwrap_err();
+/// assert_eq!(
+///     error,
+///     MediumError::Invalid {
+///         parameter: MediumParameter::G,
+///         value: 1.0
+///     }
+/// );
+/// assert_eq!(
+///     error.to_string(),
+///     "invalid g = 1: expected a finite number with -1 < g < 1"
+/// );
+/// assert_eq!(
+///     Medium::new(0.0, 0.0, 0.0, 1.0),
+///     Err(MediumError::ZeroExtinction)
+/// );
+/// # Ok::<(), MediumError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Medium {
     sigma_a: f32,
@@ -291,18 +322,18 @@ impl Medium {
     pub const fn reduced_albedo(&self) -> f32 {
         self.reduced_albedo
     }
-    /// ℓ = 1 / σt, the mean free path between events [length].
+    /// ℓ = 1 / σt, the mean free path between events \[length\].
     #[must_use]
     pub const fn mean_free_path(&self) -> f32 {
         self.mean_free_path
     }
-    /// ℓ' = 1 / σt', the transport mean free path [length] (Jensen's l_u; **Choice
+    /// ℓ' = 1 / σt', the transport mean free path \[length\] (Jensen's l_u; **Choice
     /// L_mfp** of SPEC §1: the paper's L_mfp).
     #[must_use]
     pub const fn transport_mfp(&self) -> f32 {
         self.transport_mfp
     }
-    /// D = 1 / (3 σt'), the diffusion coefficient [length].
+    /// D = 1 / (3 σt'), the diffusion coefficient \[length\].
     #[must_use]
     pub fn diffusion_coefficient(&self) -> f32 {
         (f64::from(self.transport_mfp) / 3.0) as f32
@@ -327,7 +358,7 @@ impl Medium {
     pub const fn core_depth_factor(&self) -> f32 {
         self.core_depth_factor
     }
-    /// The depth of the isotropic core region, k × ℓ' [length] (SPEC §6).
+    /// The depth of the isotropic core region, k × ℓ' \[length\] (SPEC §6).
     #[must_use]
     pub fn core_depth(&self) -> f32 {
         self.core_depth_factor * self.transport_mfp
