@@ -1,4 +1,4 @@
-//! BVH speed (issue 7's BVH targets), one thread: build time; incoherent closest-hit and
+//! BVH speed, one thread: build time; incoherent closest-hit and
 //! any-hit rays (origins uniform in the bounding box, uniform directions); coherent camera
 //! rays; short rays from inside with exponential lengths of mean diagonal/100 (the random
 //! walk's query, through `Surface::intersect`); ball queries of radius diagonal/100 and

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Side by side on one core: MCML 1.2.2 (Wang & Jacques) against `sss bench --only walk`
-on issue 7's E1 rows (half-space, normal incidence, eta = 1), alternated round by round.
+on the E1 rows of `sss bench` (half-space, normal incidence, eta = 1), alternated round by round.
 
 Setup (this script installs and downloads nothing; MCML is never part of the product):
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Side by side on one core: MMC (Fang's mesh-based Monte Carlo, through `pmmc`) against
-`sss bench --only walk` on issue 7's E1 rows (half-space, normal incidence, eta = 1).
+`sss bench --only walk` on the E1 rows of `sss bench` (half-space, normal incidence, eta = 1).
 
 Setup (this script installs nothing; run these yourself):
 
@@ -13,7 +13,7 @@ Run:
 
     python3 harness/scripts/bench-vs-mmc.py [--seconds 4] [--batches 8] [--sss PATH]
 
-What runs (issue 7's MMC configuration):
+What runs (the MMC configuration):
 * pmmc with compute='sse' (its CPU code, not OpenCL), method='elem', mcmethod=1
   (albedo weighting: implicit capture, as MCML), MCML's roulette (minenergy=1e-4,
   roulettesize=10: survival 0.1), OMP_NUM_THREADS=1 (set here before pmmc loads; on

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Embree side by side with our BVH bench (issue 7's BVH targets): the same kinds of rays
+"""Embree side by side with our BVH bench: the same kinds of rays
 on the same mesh, one thread, rays/s. Embree is never a dependency of the product; this
 script only measures it.
 

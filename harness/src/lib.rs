@@ -1,6 +1,6 @@
 //! # sss-harness
 //!
-//! The `sss` command line over [`sss_kernel`]: the paper's experiments (SPEC §9), run in
+//! The `sss` command line over [`sss_kernel`]: the paper's experiments (method §9), run in
 //! parallel with results that do not depend on the thread count, and written out as
 //! tables, JSON, CSV and plots.
 //!

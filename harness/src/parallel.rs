@@ -1,4 +1,4 @@
-//! Photons in parallel with results that do not depend on the thread count (SPEC §8).
+//! Photons in parallel with results that do not depend on the thread count (method §8).
 //!
 //! The unit of work is the **chunk**: photons `[k·C, min((k+1)·C, N))` for chunk `k`, with
 //! `C =` [`CHUNK_PHOTONS`] a constant. A chunk is tallied sequentially, photon `i` drawing

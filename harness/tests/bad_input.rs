@@ -1,5 +1,5 @@
 //! Bad input exits non-zero with exactly one line on stderr naming the value and what was
-//! expected, and never panics (issue 3 acceptance). clap parses `NaN` and `inf` as valid
+//! expected, and never panics. clap parses `NaN` and `inf` as valid
 //! floats, so these reach the harness's own validation.
 
 mod common;

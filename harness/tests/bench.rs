@@ -59,7 +59,7 @@ fn quick_bench_reports_every_group_with_sane_answers() {
             .unwrap_or_else(|| panic!("no {method} row at {ratio}, {g}"))
             .clone()
     };
-    // Events per photon with implicit capture (issue 7: about 28, 96, 315; 280 at g = 0.9).
+    // Events per photon with implicit capture (about 28, 96, 315; 280 at g = 0.9).
     for (ratio, g, lo, hi) in [
         (10.0, 0.0, 24.0, 32.0),
         (100.0, 0.0, 88.0, 104.0),
@@ -83,7 +83,7 @@ fn quick_bench_reports_every_group_with_sane_answers() {
     );
     assert!(
         events_ratio >= 50.0,
-        "issue 7: >= 50x fewer events, got {events_ratio}"
+        "the target: >= 50x fewer events, got {events_ratio}"
     );
     positive(h, "photons_per_s_ratio");
     // The hybrid and MC agree on where the light leaves (the dipole's radial sampling).

@@ -1,5 +1,5 @@
 //! Same seed ⇒ bit-identical JSON (apart from timings) for `--threads 1` and
-//! `--threads 2` (SPEC §8; issue 3 acceptance). The photon counts span several chunks and
+//! `--threads 2` (method §8). The photon counts span several chunks and
 //! end in a partial one, so the chunk order of the reduction is exercised.
 
 mod common;

@@ -1,4 +1,4 @@
-//! E2 (issue 3 acceptance): the hybrid's mean events per photon reach a plateau as σs/σa
+//! E2: the hybrid's mean events per photon reach a plateau as σs/σa
 //! grows, while pure Monte Carlo's (analog absorption) keep growing.
 
 mod common;

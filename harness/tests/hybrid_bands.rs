@@ -1,4 +1,4 @@
-//! Issue 3 acceptance: the hybrid against pure Monte Carlo on E1 (σs/σa = 100), ring
+//! The hybrid against pure Monte Carlo on E1 (σs/σa = 100), ring
 //! averages pooled in the bands [0.2, 0.5), [0.5, 1), [1, 2), [2, 3), [3, 5) ℓ', for
 //! (g, η) = (0, 1), (0, 1.3), (0.5, 1), with fixed seeds.
 //!
@@ -8,7 +8,7 @@
 //! - `nearest` placement: every band within 5 %, the total diffuse reflectance within
 //!   1.5 %.
 //!
-//! The tolerances are the method's (an independent prototype of the SPEC met them), with
+//! The tolerances are the method's (an independent prototype of the method met them), with
 //! the Monte Carlo error of 1e6 photons per run (about 0.3–0.7 % per band) inside them.
 
 mod common;

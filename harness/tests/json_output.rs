@@ -6,7 +6,7 @@ mod common;
 use common::{f, sss, sss_json};
 use serde_json::Value;
 
-/// The keys, in its order; `placement` only for the hybrid, `ledger` and `bands`
+/// The documented keys, in their order; `placement` only for the hybrid, `ledger` and `bands`
 /// are this harness's extensions (before `seconds`).
 const KEYS: &[&str] = &[
     "method",
@@ -156,7 +156,7 @@ fn specular_is_the_normal_incidence_fresnel_term() {
     assert!(f(&v, "rd_total") < 1.0 - expected);
 }
 
-/// SPEC §4 and §5: F_dr fit, A, and the total diffuse reflectance of the dipole.
+/// method §4 and §5: F_dr fit, A, and the total diffuse reflectance of the dipole.
 fn dipole_total(sigma_s: f64, sigma_a: f64, g: f64, eta: f64) -> f64 {
     let f_dr = -1.440 / (eta * eta) + 0.710 / eta + 0.668 + 0.0636 * eta;
     let a = (1.0 + f_dr) / (1.0 - f_dr);

@@ -1,7 +1,6 @@
 //! Pure MC total diffuse reflectance of an index-matched, isotropically scattering
 //! semi-infinite medium under normal incidence equals 1 − H(1)·sqrt(1 − α) (Chandrasekhar,
-//! *Radiative Transfer*, 1960), within 4 standard errors, for α ∈ {0.5, 0.9, 0.99} (issue 3
-//! acceptance).
+//! *Radiative Transfer*, 1960), within 4 standard errors, for α ∈ {0.5, 0.9, 0.99}.
 //!
 //! H is computed independently of the kernel from Chandrasekhar's closed form
 //! (`sss_harness::experiment::chandrasekhar`, whose unit tests check H(1) against its

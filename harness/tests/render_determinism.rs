@@ -1,5 +1,5 @@
 //! Images are bit-identical for any thread count, and for passes rendered apart and
-//! folded in any order (SPEC §8; the film's exact fixed-point sums).
+//! folded in any order (method §8; the film's exact fixed-point sums).
 
 mod common;
 

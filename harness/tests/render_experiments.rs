@@ -1,4 +1,4 @@
-//! E3 and E4 (SPEC §9) at test size: what the paper reports and what we measure.
+//! E3 and E4 (method §9) at test size: what the paper reports and what we measure.
 
 use sss_harness::experiment::shadow::{jump_columns, shadow_scene};
 use sss_harness::experiment::wedge::wedge_scene;
@@ -51,7 +51,7 @@ fn e3_shadow_edge() {
     );
     let mc = run(&runs, MC);
     // The discontinuity: Jensen's S⁽¹⁾ with the light taken at the entry point steps at
-    // the edge; pure MC and SPEC §5's connected S⁽¹⁾ (equal to MC's first event in
+    // the edge; pure MC and method §5's connected S⁽¹⁾ (equal to MC's first event in
     // expectation) do not.
     let (j_mc, s_mc) = jump(&mc.columns);
     let (j_entry, s_entry) = jump(&run(&runs, AT_ENTRY).columns);

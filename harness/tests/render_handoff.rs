@@ -1,4 +1,4 @@
-//! SPEC §7 on a plane: the renderer's probe hand-off has the same expectation as the
+//! method §7 on a plane: the renderer's probe hand-off has the same expectation as the
 //! kernel's exact `PlanarHandoff`, with a non-uniform irradiance (a shadow edge).
 
 use sss_harness::render::incidence::IncidenceSampler;

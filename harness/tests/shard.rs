@@ -1,4 +1,4 @@
-//! Sharded runs (issue 6): `sss slab --shard I/N --partial FILE` and `sss merge`.
+//! Sharded runs: `sss slab --shard I/N --partial FILE` and `sss merge`.
 //!
 //! * merged ≡ single run, bit for bit (JSON apart from `seconds`), for N ∈ {1, 2, 3, 7}
 //!   (13 chunks: uneven shards) with different `--threads` per shard, for MC and the

@@ -1,4 +1,4 @@
-//! Sharded renders (issue 6): `sss render SCENE --shard I/N --partial FILE` and
+//! Sharded renders: `sss render SCENE --shard I/N --partial FILE` and
 //! `sss merge FILE… --out IMAGE`.
 //!
 //! * merged ≡ single render for N ∈ {1, 2, 3, 7} (56 spp = 7 passes: uneven shards) with

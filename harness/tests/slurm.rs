@@ -1,5 +1,5 @@
 //! The Slurm pattern of `harness/scripts/slurm/` on a real one-node cluster on localhost
-//! (issue 6): `scripts/slurm/test-local-cluster.sh` installs Slurm and munge if they are
+//! `scripts/slurm/test-local-cluster.sh` installs Slurm and munge if they are
 //! missing (root, apt-get), starts munged, slurmctld and slurmd, submits a 4-task job
 //! array of `sss slab` shards and the dependent merge, and checks the merged JSON against
 //! a single-machine run (apart from timings); it stops the daemons by their PIDs.

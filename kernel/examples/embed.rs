@@ -18,7 +18,7 @@ impl Tally for Reflectance<'_> {
         self.total += f64::from(weight);
     }
     fn switch(&mut self, source: &IsotropicSource) {
-        // w_iso times the corrected dipole's total reflectance (SPEC §6)
+        // w_iso times the corrected dipole's total reflectance (method §6)
         self.total += f64::from(source.weight) * source.dipole(self.dipole).total();
     }
 }

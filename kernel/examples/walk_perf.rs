@@ -1,4 +1,4 @@
-//! The kernel-walk benchmark of issue 7 (BENCHMARKS.md, "Kernel walk"): photons on E1 (a
+//! The kernel-walk benchmark (BENCHMARKS.md, "Kernel walk"): photons on E1 (a
 //! half-space, normal incidence, η = 1, σt = 1), pure Monte Carlo or hybrid, one thread,
 //! implicit capture with MCML's roulette (weight 1e-4, survival 0.1).
 //!

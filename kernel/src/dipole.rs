@@ -1,5 +1,5 @@
-//! The dipole diffusion profile of Jensen et al. 2001 (SPEC §5) and the general pair of
-//! unit-power sources that the corrected dipole R_da of Li et al. 2005 (SPEC §6) reuses.
+//! The dipole diffusion profile of Jensen et al. 2001 (method §5) and the general pair of
+//! unit-power sources that the corrected dipole R_da of Li et al. 2005 (method §6) reuses.
 //!
 //! Everything is closed form and computed in f64:
 //!
@@ -7,7 +7,7 @@
 //!   its ring integral, total, radial CDF and exact inverse ([`source_term`],
 //!   [`source_ring`], [`source_total`], [`source_cdf`], [`sample_source_radius`]);
 //! * a [`DipolePair`]: a real source at depth `z_r` plus its image at `z_v`, both of unit
-//!   power, `G_{z_r} + G_{z_v}` — the corrected dipole R_da(r; z_ra) of SPEC §6 is exactly
+//!   power, `G_{z_r} + G_{z_v}` — the corrected dipole R_da(r; z_ra) of method §6 is exactly
 //!   the pair (z_ra, z_ra + 4AD), see [`Dipole::corrected`];
 //! * the [`Dipole`] of a medium: `R_d(r) = α' · pair(ℓ', ℓ' + 4AD)`.
 //!
@@ -83,7 +83,7 @@ pub(crate) fn to_f32(x: f64) -> f32 {
 }
 
 /// A uniform variate mapped into [0, 1): NaN and negatives → 0, ≥ 1 → 1 − 2⁻²⁴ (the
-/// largest f32 the generator of SPEC §8 can produce).
+/// largest f32 the generator of method §8 can produce).
 fn unit(xi: f32) -> f64 {
     const LARGEST_BELOW_ONE: f32 = 1.0 - 1.0 / 16_777_216.0;
     if xi >= 1.0 {
@@ -121,7 +121,7 @@ fn one_plus_x_exp_minus_x(x: f64) -> f64 {
     }
 }
 
-/// One source term of SPEC §5: `G_z(r) = (1/4π) z (1 + σtr d) e^(−σtr d) / d³` with
+/// One source term of method §5: `G_z(r) = (1/4π) z (1 + σtr d) e^(−σtr d) / d³` with
 /// `d = sqrt(r² + z²)`, the surface flux density at distance `r` from the point above a
 /// unit-power isotropic source at depth `z` (per unit area; ≥ 0).
 ///
@@ -143,7 +143,7 @@ pub fn source_term(sigma_tr: f64, z: f64, r: f64) -> f64 {
     tame(z / d * h / d / d * INV_4PI)
 }
 
-/// Total of one source term over the surface: `∫₀^∞ G_z 2πr dr = e^(−σtr z) / 2` (SPEC §5).
+/// Total of one source term over the surface: `∫₀^∞ G_z 2πr dr = e^(−σtr z) / 2` (method §5).
 ///
 /// 1/2 for σtr = 0 or z = 0 (half of a unit source leaves the surface in the
 /// non-absorbing diffusion limit); underflows to 0 for σtr z > 745. Arguments are mapped
@@ -155,7 +155,7 @@ pub fn source_total(sigma_tr: f64, z: f64) -> f64 {
 }
 
 /// Exact integral of one source term over the ring [r_a, r_b):
-/// `∫ G_z 2πr dr = (z/2) (e^(−σtr d_a)/d_a − e^(−σtr d_b)/d_b)` (SPEC §5).
+/// `∫ G_z 2πr dr = (z/2) (e^(−σtr d_a)/d_a − e^(−σtr d_b)/d_b)` (method §5).
 ///
 /// Computed without cancellation, so thin rings keep full relative precision:
 /// `(1/2)(z/d_a) e^(−σtr d_a) · (−expm1(−σtr Δ + log1p(−Δ/d_b)))` with
@@ -195,7 +195,7 @@ fn ring_ordered(s: f64, z: f64, r_a: f64, r_b: f64) -> f64 {
     tame(head * fraction)
 }
 
-/// The complement of one term's radial CDF, `P(R ≥ r) = (z/d) e^(−σtr (d − z))` (SPEC §5),
+/// The complement of one term's radial CDF, `P(R ≥ r) = (z/d) e^(−σtr (d − z))` (method §5),
 /// computed with d − z = r²/(d + z) so that it is accurate where it is small (the tail).
 ///
 /// 1 at r = 0, decreasing to 0. z = 0 (a point mass at r = 0): 1 at r = 0, 0 beyond.
@@ -211,7 +211,7 @@ pub fn source_ccdf(sigma_tr: f64, z: f64, r: f64) -> f64 {
     tame(z / d * libm::exp(-(s * excess(z, r, d))))
 }
 
-/// One term's radial CDF, `P(R < r) = 1 − (z/d) e^(−σtr (d − z))` (SPEC §5), computed as
+/// One term's radial CDF, `P(R < r) = 1 − (z/d) e^(−σtr (d − z))` (method §5), computed as
 /// `−expm1(−(log1p((d − z)/z) + σtr (d − z)))` so that it is accurate where it is small
 /// (r → 0, where it is ≈ r² (1 + σtr z)/(2z²)).
 ///
@@ -259,11 +259,11 @@ fn source_area_density(s: f64, z: f64, r: f64) -> f64 {
 }
 
 /// The exact inverse of one term's radial CDF: the r with `P(R ≥ r) = u`, u ∈ (0, 1]
-/// (SPEC §5). With a uniform ξ ∈ [0, 1), pass u = 1 − ξ.
+/// (method §5). With a uniform ξ ∈ [0, 1), pass u = 1 − ξ.
 ///
 /// Method: with a = σtr z, the optical excess t = σtr (d − z) solves
 /// `t + ln(1 + t/a) = −ln u`. Lambert's W gives the guess σtr d = W₀(x) with
-/// x = (a/u)·e^a (SPEC §5), formed directly where it is a normal f64 (a ≤ 700): no
+/// x = (a/u)·e^a (method §5), formed directly where it is a normal f64 (a ≤ 700): no
 /// logarithm, and x carries at most 2 ulp. Elsewhere the guess is the log-domain form
 /// σtr d = ω(c), c = ln(a/u) + a, which cannot overflow, and c carries about |c| ulp.
 /// Where the guess may be more than 16 ulp off (σtr d − a cancels when t is small against
@@ -298,7 +298,7 @@ pub fn sample_source_radius(sigma_tr: f64, z: f64, u: f64) -> f64 {
         z * ((1.0 - u) / u)
     } else {
         // The optical excess τ = σtr (d − z) solves h(τ) = τ + log1p(τ/a) − L = 0 with
-        // L = −ln u. Its guess is σtr d = W₀(x), x = (a/u)·e^a (SPEC §5), taken directly
+        // L = −ln u. Its guess is σtr d = W₀(x), x = (a/u)·e^a (method §5), taken directly
         // where x is a normal f64: no logarithm, and x carries at most 2 ulp of rounding
         // (e^a, the product and the quotient). Elsewhere (a > 700, or a/u out of range)
         // it is ω(c) with c = ln a + a + L = ln(a/u) + a, in the log domain, which cannot
@@ -398,11 +398,11 @@ pub struct RadiusSample {
 }
 
 /// A pair of unit-power isotropic point sources below a surface point: the real source at
-/// depth `z_r` and the virtual source at `z_v`, `pair(r) = G_{z_r}(r) + G_{z_v}(r)` (SPEC
+/// depth `z_r` and the virtual source at `z_v`, `pair(r) = G_{z_r}(r) + G_{z_v}(r)` (method
 /// §5; see [`source_term`]).
 ///
 /// The Jensen dipole is `α' · pair(ℓ', ℓ' + 4AD)` ([`Dipole`]); the corrected dipole
-/// R_da(r; z_ra) of SPEC §6 is the pair (z_ra, z_ra + 4AD) itself, without α'
+/// R_da(r; z_ra) of method §6 is the pair (z_ra, z_ra + 4AD) itself, without α'
 /// ([`Dipole::corrected`]). Construct with [`DipolePair::new`]; the fields are private so
 /// that the cached term probabilities stay consistent.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -586,11 +586,11 @@ impl DipolePair {
         tame(TWO_PI * r * self.area_pdf(r))
     }
 
-    /// Samples a radius exactly from the normalised profile (SPEC §5): `xi_term` picks the
+    /// Samples a radius exactly from the normalised profile (method §5): `xi_term` picks the
     /// real term if `xi_term < P(real)`, else the virtual one; the chosen term's CDF is
     /// inverted at `xi_radius` ([`sample_source_radius`] with u = 1 − ξ).
     ///
-    /// ξ ∈ [0, 1) as SPEC §8 produces them; NaN and negatives are treated as 0 and values
+    /// ξ ∈ [0, 1) as method §8 produces them; NaN and negatives are treated as 0 and values
     /// ≥ 1 as 1 − 2⁻²⁴. xi_radius = 0 gives r = 0, 1 − 2⁻²⁴ the farthest radius (finite).
     /// The densities are evaluated at the returned f32 radius, so
     /// `pdf == radius_pdf(f64::from(radius))` up to the f32 rounding of the pdf. A
@@ -648,7 +648,7 @@ impl DipolePair {
     }
 }
 
-/// The dipole diffusion profile of a medium (Jensen et al. 2001, SPEC §5):
+/// The dipole diffusion profile of a medium (Jensen et al. 2001, method §5):
 /// `R_d(r) = α' · pair(r)` with the pair at z_r = ℓ' and z_v = ℓ' + 4AD.
 ///
 /// Built in f64 from the medium's f32 σtr, ℓ', A and α'. 4AD is computed as (4/3)·A·ℓ' in
@@ -741,7 +741,7 @@ impl Dipole {
         self.four_a_d
     }
 
-    /// `R_d(r)`, the diffuse reflectance per unit area at distance `r` (SPEC §5), ≥ 0.
+    /// `R_d(r)`, the diffuse reflectance per unit area at distance `r` (method §5), ≥ 0.
     ///
     /// Finite at r = 0; r is mapped as in [`DipolePair::new`] (NaN → 0, negative → |r|).
     /// Saturates at `f32::MAX` (only for ℓ' < 1e−19). See also [`Dipole::rd_ring`].
@@ -758,7 +758,7 @@ impl Dipole {
         self.reduced_albedo * self.pair.ring(f64::from(r_a), f64::from(r_b))
     }
 
-    /// The total diffuse reflectance, SPEC §5's closed form
+    /// The total diffuse reflectance, method §5's closed form
     /// `(α'/2)(1 + e^(−(4/3) A sqrt(3(1 − α')))) e^(−sqrt(3(1 − α')))`, with
     /// 1 − α' = σa/σt' computed from σa and σt' (so that it keeps its precision when α' is
     /// close to 1). Equals `α' · pair().total()` to the f32 rounding of the medium's σtr
@@ -786,7 +786,7 @@ impl Dipole {
         self.pair.sample_radius_only(xi_term, xi_radius)
     }
 
-    /// The corrected dipole R_da of Li et al. 2005 §3.4.2 (SPEC §6) for a source at
+    /// The corrected dipole R_da of Li et al. 2005 §3.4.2 (method §6) for a source at
     /// distance `z_ra` from the entry point: the unit-power pair (z_ra, z_ra + 4AD), with
     /// this medium's σtr and 4AD. **Choice (where α' lives):** no α' here — it is carried
     /// by the path weight w_iso — so `α' · corrected(ℓ').eval(r)` is exactly R_d(r).

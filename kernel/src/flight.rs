@@ -1,4 +1,4 @@
-//! Free flight between events in a homogeneous medium (SPEC §3): exponential distances.
+//! Free flight between events in a homogeneous medium (method §3): exponential distances.
 
 /// Samples a free-flight distance `t = −ln(1 − ξ)/σt` for ξ in [0, 1), computed as
 /// `−log1p(−ξ)/σt`.

@@ -1,4 +1,4 @@
-//! Orthonormal frames around a unit vector (SPEC §2, direction sampling).
+//! Orthonormal frames around a unit vector (method §2, direction sampling).
 //!
 //! The construction is the branch-light one of Duff, Burgess, Christensen, Hery, Kensler,
 //! Liani and Villemin, "Building an Orthonormal Basis, Revisited" (JCGT 6(1), 2017):
@@ -6,7 +6,7 @@
 //! through the sign of n.z, and it is accurate to a few ulps for every unit normal.
 //!
 //! All arithmetic is plain f32 multiplication and addition (no fused multiply-add), so a
-//! frame has the same bits on every target (SPEC §8).
+//! frame has the same bits on every target (method §8).
 
 use glam::Vec3;
 

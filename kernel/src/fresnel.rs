@@ -1,4 +1,4 @@
-//! Fresnel reflection and refraction at a smooth dielectric boundary (SPEC §4), and the
+//! Fresnel reflection and refraction at a smooth dielectric boundary (method §4), and the
 //! diffuse Fresnel reflectance F_dr and boundary factor A of the dipole.
 //!
 //! Sources: the unpolarised Fresnel equations (Born & Wolf §1.5); the F_dr fit of Egan &

@@ -1,4 +1,4 @@
-//! The hybrid method of Li, Pellacini & Torrance 2005 (SPEC §6): the switch rule that
+//! The hybrid method of Li, Pellacini & Torrance 2005 (method §6): the switch rule that
 //! ends a Monte Carlo path once it has entered the isotropic core region, the isotropic
 //! source that replaces it (p_iso, w_iso), the two source placements, and the corrected
 //! dipole R_da that carries the source's light back to the surface.
@@ -9,7 +9,7 @@ use crate::dipole::{Dipole, DipolePair};
 use crate::geometry::{Surface, SurfacePoint};
 use crate::medium::Medium;
 
-/// The switch rule of SPEC §6 as a two-state machine.
+/// The switch rule of method §6 as a two-state machine.
 ///
 /// Feed it every scattering event p₁, p₂, … with [`SwitchRule::event`] ("is this event in
 /// the core?") and every boundary reflection with [`SwitchRule::boundary`]. It answers
@@ -51,7 +51,7 @@ impl SwitchRule {
     }
 }
 
-/// `p_iso = p_m + ℓ' s` with `s = normalize(p_{m+1} − p_m)` (SPEC §6).
+/// `p_iso = p_m + ℓ' s` with `s = normalize(p_{m+1} − p_m)` (method §6).
 ///
 /// `direction` is s: between two events with no boundary in between it is the path's
 /// flight direction from p_m, which the walk already holds as a unit vector, so no
@@ -61,14 +61,14 @@ pub fn isotropic_source_position(p_m: Vec3, direction: Vec3, transport_mfp: f32)
     p_m + direction * transport_mfp
 }
 
-/// `w_iso = w · α'` (SPEC §6), where `w` = w_in·α^m is the path weight leaving p_m under
+/// `w_iso = w · α'` (method §6), where `w` = w_in·α^m is the path weight leaving p_m under
 /// implicit absorption. In [0, w] for α' in [0, 1].
 #[must_use]
 pub fn isotropic_weight(weight: f32, reduced_albedo: f32) -> f32 {
     weight * reduced_albedo
 }
 
-/// Where the corrected dipole of an isotropic source sits (SPEC §6).
+/// Where the corrected dipole of an isotropic source sits (method §6).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum SourcePlacement {
     /// The paper's placement (the default): centred on the path's entry point x_e, with
@@ -163,7 +163,7 @@ impl IsotropicSource {
 /// The corrected dipole of Li et al. 2005 §3.4.2: response at surface distance `r` to a
 /// unit-power isotropic source at depth `z_ra`.
 ///
-/// `R_da(r; z_ra) = G_{z_ra}(r) + G_{z_ra + 4AD}(r)` (SPEC §5–6), per unit area, ≥ 0 and
+/// `R_da(r; z_ra) = G_{z_ra}(r) + G_{z_ra + 4AD}(r)` (method §5–6), per unit area, ≥ 0 and
 /// finite for every valid medium, r ≥ 0 and z_ra > 0. α' is not in it (**Choice**: α'
 /// lives in w_iso), so `α' · rda(r; ℓ') = R_d(r)`.
 ///

@@ -1,5 +1,5 @@
 //! The Wright omega function ω(c), the solution x > 0 of x + ln x = c, and the principal
-//! branch W₀ of Lambert's W on [0, ∞) (SPEC §5: the exact inversion of the dipole's radial
+//! branch W₀ of Lambert's W on [0, ∞) (method §5: the exact inversion of the dipole's radial
 //! CDF is solved in this log domain so that large σtr·z cannot overflow).
 //!
 //! Method: a closed-form initial guess followed by a fixed number of high-order
@@ -20,7 +20,7 @@
 //!   it is refined by two steps of the quartic iteration of Fritsch, Shafer and Crowley
 //!   (CACM 16(2), 1973) on x + ln x = c.
 //!
-//! Every step is a `libm` call or a plain arithmetic operation (SPEC §8), so the result is
+//! Every step is a `libm` call or a plain arithmetic operation (method §8), so the result is
 //! bit-identical on every target. Accuracy, against 50-digit references (mpmath): W₀(x)
 //! within 1.4 ulp on 220 000 x in (0, 64] (dense, uniform and log-spaced down to e^−40);
 //! ω(c) within 1.8 ulp on 150 000 c in [−708, 50], and within 2.4 ulp up to f64::MAX

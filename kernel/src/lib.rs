@@ -3,12 +3,13 @@
 //! The numerical kernel of the hybrid Monte Carlo subsurface-scattering method of Li,
 //! Pellacini and Torrance, "A Hybrid Monte Carlo Method for Accurate and Efficient
 //! Subsurface Scattering" (EGSR 2005), and of the Jensen et al. 2001 dipole it builds on.
-//! The mathematics is stated in the project's SPEC; each module cites its section.
+//! The mathematics is stated in [`method`], the method document (also
+//! `kernel/docs/method.md`); each module cites its sections as "method §N".
 //!
 //! `#![no_std]`, no allocation, no `unsafe`, every loop bounded: it embeds in a renderer
 //! or in firmware.
 //!
-//! ## The determinism promise (SPEC §8)
+//! ## The determinism promise (method §8)
 //! For the same inputs and the same seed, every function returns the same bits on every
 //! target (x86_64, aarch64, Cortex-M4F; std or no_std): transcendentals come from `libm`,
 //! sqrt is correctly rounded everywhere, and there is no implicit fused multiply-add. The
@@ -60,6 +61,8 @@ pub mod geometry;
 pub mod hybrid;
 pub mod lambert_w;
 pub mod medium;
+#[doc = include_str!("../docs/method.md")]
+pub mod method {}
 pub mod phase;
 pub mod rng;
 pub mod walk;

@@ -1,4 +1,4 @@
-//! A homogeneous scattering medium and its derived quantities (SPEC §1).
+//! A homogeneous scattering medium and its derived quantities (method §1).
 //!
 //! The medium is validated once, at construction; everything downstream takes a
 //! `&Medium` and may assume σt > 0, |g| < 1 and η > 0. The derived quantities are computed
@@ -8,7 +8,7 @@ use core::fmt;
 
 use crate::fresnel;
 
-/// Which diffuse Fresnel reflectance F_dr the dipole uses (SPEC §4).
+/// Which diffuse Fresnel reflectance F_dr the dipole uses (method §4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum DiffuseFresnel {
     /// The Egan & Hilgeman polynomial fit used by Jensen et al. 2001 (the default, so that
@@ -101,7 +101,7 @@ impl fmt::Display for MediumError {
 
 impl core::error::Error for MediumError {}
 
-/// A homogeneous medium: σa, σs [1/length], g, η, and the derived quantities of SPEC §1.
+/// A homogeneous medium: σa, σs [1/length], g, η, and the derived quantities of method §1.
 ///
 /// Construct with [`Medium::new`]; the fields are private so that an invalid medium cannot
 /// exist. All lengths are in the medium's length unit (the inverse of σ's unit).
@@ -168,7 +168,7 @@ fn check(parameter: MediumParameter, value: f32, ok: bool) -> Result<(), MediumE
 impl Medium {
     /// Validates (σa, σs, g, η) and computes the derived quantities.
     ///
-    /// Domain (SPEC §1): σa, σs finite and ≥ 0 with σa + σs > 0; −1 < g < 1; η finite and
+    /// Domain (method §1): σa, σs finite and ≥ 0 with σa + σs > 0; −1 < g < 1; η finite and
     /// > 0. `-0.0` is accepted as 0. The core depth defaults to 1 × ℓ' and F_dr to the fit.
     ///
     /// # Errors
@@ -189,7 +189,7 @@ impl Medium {
         Self::derive(sigma_a, sigma_s, g, eta, DiffuseFresnel::Fit, 1.0)
     }
 
-    /// The same medium with another diffuse Fresnel reflectance (SPEC §4).
+    /// The same medium with another diffuse Fresnel reflectance (method §4).
     ///
     /// # Errors
     /// Never in practice (the medium was valid); kept a `Result` for uniformity.
@@ -207,7 +207,7 @@ impl Medium {
         )
     }
 
-    /// The same medium with the core depth set to `k` × ℓ' (SPEC §6; default k = 1).
+    /// The same medium with the core depth set to `k` × ℓ' (method §6; default k = 1).
     ///
     /// # Errors
     /// [`MediumError::Invalid`] with [`MediumParameter::CoreDepthFactor`] unless `k` is
@@ -328,7 +328,7 @@ impl Medium {
         self.mean_free_path
     }
     /// ℓ' = 1 / σt', the transport mean free path \[length\] (Jensen's l_u; **Choice
-    /// L_mfp** of SPEC §1: the paper's L_mfp).
+    /// L_mfp** of method §1: the paper's L_mfp).
     #[must_use]
     pub const fn transport_mfp(&self) -> f32 {
         self.transport_mfp
@@ -358,7 +358,7 @@ impl Medium {
     pub const fn core_depth_factor(&self) -> f32 {
         self.core_depth_factor
     }
-    /// The depth of the isotropic core region, k × ℓ' \[length\] (SPEC §6).
+    /// The depth of the isotropic core region, k × ℓ' \[length\] (method §6).
     #[must_use]
     pub fn core_depth(&self) -> f32 {
         self.core_depth_factor * self.transport_mfp

@@ -1,5 +1,5 @@
 //! The Henyey-Greenstein phase function: evaluation, exact sampling and its inverse
-//! (SPEC §2).
+//! (method §2).
 //!
 //! Henyey & Greenstein, "Diffuse radiation in the galaxy" (ApJ 93, 1941):
 //!
@@ -12,7 +12,7 @@
 //!
 //! # The product-form sampler
 //! The textbook inverse CDF divides by g and cancels at small |g|; its polynomial
-//! rearrangement cancels at |g| → 1 instead. SPEC §2 (and this module) write the two
+//! rearrangement cancels at |g| → 1 instead. method §2 (and this module) write the two
 //! distances to the ends of [−1, 1] as products of positive factors,
 //!
 //! ```text
@@ -100,7 +100,7 @@ fn clamp_end(e: f32) -> f32 {
     }
 }
 
-/// The product form of SPEC §2 for 0 ≤ h ≤ G_LIMIT: returns (a, b) = (1 − cos θ, 1 + cos θ)
+/// The product form of method §2 for 0 ≤ h ≤ G_LIMIT: returns (a, b) = (1 − cos θ, 1 + cos θ)
 /// at the quantile ξ = x, with y = 1 − x supplied by the caller (so that the mirrored call
 /// for g < 0 passes ξ itself, unrounded, as y).
 ///
@@ -218,13 +218,13 @@ pub struct HgCosSample {
     pub sin2_theta: f32,
 }
 
-/// The Henyey-Greenstein quantile at ξ, by the product form of SPEC §2.
+/// The Henyey-Greenstein quantile at ξ, by the product form of method §2.
 ///
 /// `a = 1 − cos θ = 2(1 − ξ)(1 − g)²(1 + gξ)/(1 − g + 2gξ)²`,
 /// `b = 1 + cos θ = 2ξ(1 + g)²(1 − g + gξ)/(1 − g + 2gξ)²`, every factor formed as a sum of
 /// non-negative terms (through 1 − ξ for g < 0); `cos θ = 1 − a` if a ≤ 1, else `b − 1`;
 /// `sin²θ = a·b`. All in f32. This is the exact inverse of the HG CDF, so
-/// P(cos θ ≤ μ) = [`invert_hg_cos`]`(g, μ)`. Error budget (SPEC §2): |Δcos θ| ≤ 1e-6 and
+/// P(cos θ ≤ μ) = [`invert_hg_cos`]`(g, μ)`. Error budget (method §2): |Δcos θ| ≤ 1e-6 and
 /// 1e-6 relative for sin²θ. Measured for −0.99999994 ≤ g ≤ 0.99999994 (against 50-digit
 /// references, and an f64 product form on 4·10⁵ random inputs; `kernel/tests/phase.rs`):
 /// |Δcos θ| ≤ 3.2e-7, relative error of a and b ≤ 4.3e-7, of sin²θ ≤ 6.7e-7.
@@ -334,7 +334,7 @@ pub struct PhaseSample {
 }
 
 /// A new propagation direction after scattering, drawn exactly from the Henyey-Greenstein
-/// distribution around `incoming` (SPEC §2).
+/// distribution around `incoming` (method §2).
 ///
 /// cos θ from [`sample_hg_cos`]`(g, xi1)`, φ = 2π·`xi2` (sin φ, cos φ by [`sample_azimuth`]),
 /// and in the frame (t, b, n) = [`crate::frame::Frame::from_direction_or_z`]`(incoming)` (Duff et al.

@@ -1,4 +1,4 @@
-//! Random-number streams and unit floats (SPEC §8).
+//! Random-number streams and unit floats (method §8).
 //!
 //! Every photon, and every (pixel, sample) of an image, draws from its own
 //! `Xoshiro256PlusPlus` stream, seeded from (global seed, stream index) by a SplitMix64
@@ -78,7 +78,7 @@ pub const fn unit_f32_from_bits(x: u32) -> f32 {
 /// Two uniform f32 in [0, 1) from one `next_u64`, each from the top 24 bits of one of its
 /// 32-bit halves: `((x >> 40) · 2⁻²⁴, ((x as u32) >> 8) · 2⁻²⁴)`.
 ///
-/// Each is a [`unit_f32`] of a u32 (SPEC §8), at half the generator steps: the first
+/// Each is a [`unit_f32`] of a u32 (method §8), at half the generator steps: the first
 /// equals what [`unit_f32`] would return from the same state, since xoshiro256++'s
 /// `next_u32` is the high half of its `next_u64`. The low half is as good as the high
 /// one: the ++ scrambler (a rotation and an addition over all 64 bits) leaves no linear

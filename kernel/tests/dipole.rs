@@ -1,9 +1,9 @@
-//! Tests of the dipole (SPEC §5), the corrected-dipole pair (SPEC §6) and the Wright omega
+//! Tests of the dipole (method §5), the corrected-dipole pair (method §6) and the Wright omega
 //! / Lambert W solver that inverts the dipole's radial CDF.
 //!
 //! Every tolerance is named and justified where it is defined. Quadratures here are
 //! composite Gauss–Legendre on geometrically growing panels, independent of the ring
-//! formula under test. Random tests use fixed seeds (SPEC §8).
+//! formula under test. Random tests use fixed seeds (method §8).
 
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -21,7 +21,7 @@ use sss_kernel::Medium;
 /// of each R_d value (6e−8) and of the medium's σtr, ℓ' (a few 1e−7 in the total) sit far
 /// below it.
 const TOTAL_VS_QUADRATURE: f64 = 1e-5;
-/// `rd_total` (SPEC formula from σa/σt') vs α'·pair.total() (from the f32 σtr and ℓ'):
+/// `rd_total` (the method document's formula from σa/σt') vs α'·pair.total() (from the f32 σtr and ℓ'):
 /// the two differ only by the f32 rounding of σtr and ℓ'.
 const TOTAL_FORMS: f64 = 1e-6;
 /// A partition's rings vs the total, both closed forms in f64: a few ulp per ring.
@@ -47,7 +47,7 @@ const F32_ROUNDING: f64 = 2.0 * f32::EPSILON as f64;
 // ---------------------------------------------------------------------------------------
 // Helpers.
 
-/// SPEC §8: an f32 in [0, 1) from the top 24 bits of a u32.
+/// method §8: an f32 in [0, 1) from the top 24 bits of a u32.
 fn unit_f32(rng: &mut impl Rng) -> f32 {
     (rng.next_u32() >> 8) as f32 * (1.0 / 16_777_216.0)
 }
@@ -176,7 +176,7 @@ fn cdf_quantile(pair: &DipolePair, p: f64) -> f64 {
 }
 
 // ---------------------------------------------------------------------------------------
-// SPEC §5: totals, rings, quadrature.
+// method §5: totals, rings, quadrature.
 
 #[test]
 fn rd_total_matches_quadrature_and_closed_form() {
@@ -315,7 +315,7 @@ fn source_total_and_ring_closed_forms() {
 }
 
 // ---------------------------------------------------------------------------------------
-// SPEC §5: exact sampling.
+// method §5: exact sampling.
 
 #[test]
 fn sampled_radii_follow_the_profile() {
@@ -692,7 +692,7 @@ fn wright_omega_edges() {
 }
 
 // ---------------------------------------------------------------------------------------
-// SPEC §6: the corrected dipole reduces to R_d.
+// method §6: the corrected dipole reduces to R_d.
 
 #[test]
 fn corrected_dipole_at_mfp_weighted_by_albedo_is_rd() {
@@ -923,7 +923,7 @@ fn random_bit_patterns_give_finite_results() {
 }
 
 // ---------------------------------------------------------------------------------------
-// Value stability (SPEC §8): a change to these bits is a value-breaking change.
+// Value stability (method §8): a change to these bits is a value-breaking change.
 
 #[test]
 fn dipole_value_stability() {
@@ -958,7 +958,7 @@ const VALUE_BITS: [u64; 7] = [
 ];
 
 // ---------------------------------------------------------------------------------------
-// The shortcuts of the per-source path (issue 7): they must give what the general
+// The shortcuts of the per-source path: they must give what the general
 // constructors and samplers give.
 
 #[test]

@@ -1,4 +1,4 @@
-//! SPEC §3: free flight.
+//! method §3: free flight.
 
 #![allow(clippy::disallowed_methods)] // tests run on std; the libm rule binds the kernel
 

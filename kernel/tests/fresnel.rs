@@ -1,4 +1,4 @@
-//! SPEC §4: Fresnel reflectance, refraction, F_dr and A.
+//! method §4: Fresnel reflectance, refraction, F_dr and A.
 
 #![allow(clippy::disallowed_methods)] // tests run on std; the libm rule binds the kernel
 
@@ -126,7 +126,7 @@ fn refraction_obeys_snell_and_stays_unit() {
 
 #[test]
 fn diffuse_fresnel_fit_matches_its_polynomial_and_literature() {
-    // F_dr(1) = -1.44 + 0.71 + 0.668 + 0.0636 = 0.0016 (SPEC §4).
+    // F_dr(1) = -1.44 + 0.71 + 0.668 + 0.0636 = 0.0016 (method §4).
     assert!((diffuse_reflectance_fit(1.0) - 0.0016).abs() < 1e-6);
     let eta = 1.3_f64;
     let poly = -1.440 / (eta * eta) + 0.710 / eta + 0.668 + 0.0636 * eta;

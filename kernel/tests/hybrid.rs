@@ -1,4 +1,4 @@
-//! SPEC §6: the switch rule, p_iso, w_iso, the two source placements and R_da.
+//! method §6: the switch rule, p_iso, w_iso, the two source placements and R_da.
 
 #![allow(clippy::disallowed_methods)] // tests run on std; the libm rule binds the kernel
 

@@ -1,4 +1,4 @@
-//! SPEC §1: validation and derived quantities of a medium.
+//! method §1: validation and derived quantities of a medium.
 
 #![allow(clippy::disallowed_methods)] // tests run on std; the libm rule binds the kernel
 

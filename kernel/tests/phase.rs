@@ -1,15 +1,15 @@
-//! Henyey-Greenstein phase function and orthonormal frames (SPEC §2): normalisation,
+//! Henyey-Greenstein phase function and orthonormal frames (method §2): normalisation,
 //! exactness of the product-form sampler against 50-digit references, moments, round
 //! trips, unit directions, totality on garbage input, and value stability.
 //!
 //! Error budgets (all in f32 units; u = 2⁻²⁴ ≈ 5.96e-8, the unit roundoff):
-//! - quantile: |Δcos θ| ≤ 1e-6 and relative error of sin²θ ≤ 1e-6 (SPEC §2's targets);
+//! - quantile: |Δcos θ| ≤ 1e-6 and relative error of sin²θ ≤ 1e-6 (method §2's targets);
 //!   the distances a = 1 − cos θ and b = 1 + cos θ carry ≤ 1e-6 relative as well, since
 //!   cos θ and sin²θ are built from them.
 //! - pdf at the sampled quantile: 2e-6 relative (evaluation ~4u, plus 1.5× the relative
 //!   error of the distance to the peak).
 //! - inverse CDF: 1e-6 relative (products and one square root of positive terms).
-//! - unit directions: |‖ω'‖ − 1| ≤ 1e-6 (SPEC §2); frames orthonormal within 1e-6.
+//! - unit directions: |‖ω'‖ − 1| ≤ 1e-6 (method §2); frames orthonormal within 1e-6.
 
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -24,15 +24,15 @@ use sss_kernel::Vec3;
 /// The reference table written by `spec-tests/reference/hg_reference.py`.
 const HG_QUANTILES: &str = include_str!("../../spec-tests/reference/hg_quantiles.csv");
 
-/// SPEC §2: |sampled quantile − exact quantile| ≤ 1e-6 in f32.
+/// method §2: |sampled quantile − exact quantile| ≤ 1e-6 in f32.
 const QUANTILE_COS_TOL: f64 = 1e-6;
-/// Relative error of sin²θ and of the distances a, b (SPEC §2 measured 7e-7 for sin²θ).
+/// Relative error of sin²θ and of the distances a, b (method §2 measured 7e-7 for sin²θ).
 const QUANTILE_REL_TOL: f64 = 1e-6;
 /// Relative error of the pdf at the sampled quantile against the pdf at the exact one.
 const PDF_REL_TOL: f64 = 2e-6;
 /// Relative error of the inverse CDF.
 const INVERSE_REL_TOL: f64 = 1e-6;
-/// SPEC §2: |‖ω'‖ − 1| ≤ 1e-6; also the orthonormality budget of a frame.
+/// method §2: |‖ω'‖ − 1| ≤ 1e-6; also the orthonormality budget of a frame.
 const UNIT_TOL: f64 = 1e-6;
 /// Normalisation by quadrature: the f32 evaluation (~4u relative at each node) dominates
 /// the Simpson error on octave panels; measured max |2π∫p − 1| ≈ 7e-8.
@@ -41,7 +41,7 @@ const NORMALISATION_TOL: f64 = 1e-5;
 /// f32 unit roundoff 2⁻²⁴.
 const U: f64 = 1.0 / 16_777_216.0;
 
-/// SPEC §8's unit float: the top 24 bits of a u32, times 2⁻²⁴. Never 1.0.
+/// method §8's unit float: the top 24 bits of a u32, times 2⁻²⁴. Never 1.0.
 fn unit_f32(rng: &mut Xoshiro256PlusPlus) -> f32 {
     (rng.next_u32() >> 8) as f32 * (1.0 / 16_777_216.0)
 }
@@ -322,7 +322,7 @@ fn hg_quantiles_match_mpmath_references() {
     );
 }
 
-/// The f64 product form (SPEC §2) as a reference: about 1e-15 relative, 10⁸ times finer
+/// The f64 product form (method §2) as a reference: about 1e-15 relative, 10⁸ times finer
 /// than the f32 budgets, so it stands in for the 50-digit table on many random inputs.
 fn ends_f64(g: f32, xi: f32) -> (f64, f64) {
     let (g, x) = (f64::from(g), f64::from(xi));
@@ -824,7 +824,7 @@ fn hg_is_total_on_garbage() {
 }
 
 // ---------------------------------------------------------------------------------------
-// Value stability (SPEC §8): a change to these bits is a value-breaking change.
+// Value stability (method §8): a change to these bits is a value-breaking change.
 // ---------------------------------------------------------------------------------------
 
 #[test]
@@ -906,7 +906,7 @@ fn hg_value_stability() {
 }
 
 // ---------------------------------------------------------------------------------------
-// The walks' fast paths: octant azimuth, isotropic sampling at g = 0 (issue 7).
+// The walks' fast paths: octant azimuth, isotropic sampling at g = 0.
 // ---------------------------------------------------------------------------------------
 
 /// Absolute error of sample_azimuth against sin, cos of 2πξ in f64: (π/4)·v rounds by

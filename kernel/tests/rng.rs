@@ -1,4 +1,4 @@
-//! SPEC §8: streams and unit floats.
+//! method §8: streams and unit floats.
 
 #![allow(clippy::disallowed_methods)] // tests run on std; the libm rule binds the kernel
 
@@ -20,7 +20,7 @@ fn distinct_stream_indices_give_distinct_sequences() {
     assert_eq!(first(1, 2), first(1, 2));
 }
 
-/// Value stability: these bits are part of the contract (SPEC §8). A change here is a
+/// Value stability: these bits are part of the contract (method §8). A change here is a
 /// value-breaking change that must be announced in the changelog.
 #[test]
 fn value_stability_of_stream_zero() {
@@ -125,7 +125,7 @@ fn unit_f32_pair_low_half_is_uniform_and_uncorrelated() {
     );
 }
 
-/// Value stability of the pair (SPEC §8): the walks' phase ξ come from it.
+/// Value stability of the pair (method §8): the walks' phase ξ come from it.
 #[test]
 fn value_stability_of_unit_f32_pair() {
     let mut s = stream(2005, 42);

@@ -1,4 +1,4 @@
-//! SPEC §6 walks: energy ledger, bounds, determinism, and pure Monte Carlo against
+//! method §6 walks: energy ledger, bounds, determinism, and pure Monte Carlo against
 //! Chandrasekhar's exact total reflectance of a semi-infinite medium.
 
 #![allow(clippy::disallowed_methods)] // tests run on std; the libm rule binds the kernel

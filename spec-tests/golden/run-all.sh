@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# SPEC §8's cross-platform determinism check: the golden workload (sss-golden) must print
+# method §8's cross-platform determinism check: the golden workload (sss-golden) must print
 # the hash committed in spec-tests/golden/EXPECTED_HASH on
 #   - x86_64 Linux, natively (release, and a debug build too);
 #   - aarch64 Linux under qemu-user;

@@ -14,22 +14,22 @@ reference is computed at that exact binary value with mp.dps = 60. So a table te
 kernel's arithmetic (and, for media, the f32 rounding of its derived quantities) and
 nothing else. References are written with 30 significant digits.
 
-Nothing here calls or copies the kernel. The mathematics is SPEC.md's, section by section;
+Nothing here calls or copies the kernel. The mathematics is the method document's (kernel/docs/method.md), section by section;
 the clamps the kernel documents (F_dr into [0, F_DR_MAX]) are applied as documented. Where
 a quantity has two independent routes, the script takes one and asserts the other:
 
 * F_dr exact: mpmath.quad split at the critical angle, checked against quad in the
   transmitted cosine.
-* R_d totals: the closed form of SPEC section 5, checked against mpmath.quad of R_d 2 pi r.
+* R_d totals: the closed form of method §5, checked against mpmath.quad of R_d 2 pi r.
 * Ring integrals: the closed form, checked against mpmath.quad for every fourth ring.
-* The radial inverse CDF: Lambert W of SPEC section 5 (sigma_tr d = W0(a e^a / u)),
+* The radial inverse CDF: Lambert W of method §5 (sigma_tr d = W0(a e^a / u)),
   checked against mpmath.findroot on t + ln(1 + t/a) = -ln u (findroot alone where a e^a
   is out of lambertw's comfortable range).
 
 Tables (one CSV each; `case` is empty on the grid and names a regression case, whose
 one-line reason is in `reason`):
 
-  golden_medium.csv         derived quantities of SPEC section 1 and A, F_dr (section 4)
+  golden_medium.csv         derived quantities of method §1 and A, F_dr (section 4)
   golden_hg_eval.csv        p(cos theta), section 2, from cos, from 1 - cos, from both ends
   golden_free_flight.csv    t = -ln(1 - xi)/sigma_t, section 3
   golden_fresnel.csv        F_r and cos_t over (eta, cos_i), total internal reflection included
@@ -37,7 +37,7 @@ one-line reason is in `reason`):
   golden_rd.csv             R_d(r) for the media of golden_medium.csv
   golden_rd_ring.csv        ring integrals of R_d, thin rings and the tail included
   golden_rd_total.csv       the total diffuse reflectance, and the unit pair's total
-  golden_rda.csv            R_da(r; z_ra) of SPEC section 6
+  golden_rda.csv            R_da(r; z_ra) of method §6
   golden_source.csv         one source term at f64 inputs: G_z(r), ring, CDF, CCDF
   golden_radius.csv         the radial sampler's inverse CDF at f64 inputs (u = 1 - xi)
   golden_sample_radius.csv  Dipole::sample_radius at f32 xi for the media
@@ -128,7 +128,7 @@ def write(name, header, rows, what):
 
 
 # ---------------------------------------------------------------------------------------
-# SPEC section 4: Fresnel.
+# method §4: Fresnel.
 
 F_DR_MAX = f32("0.999")[1]  # the kernel's clamp bound, an f32 constant (documented)
 
@@ -176,7 +176,7 @@ def f_dr_exact_raw(eta):
 
 
 # ---------------------------------------------------------------------------------------
-# SPEC section 1: media.
+# method §1: media.
 
 
 class Med:
@@ -247,11 +247,11 @@ def gen_medium():
                                 m.sigma_tr, m.f_dr, m.A)]
             + [m.name if m.reason else "", m.reason]
         )
-    write("golden_medium.csv", header, rows, "Derived quantities of SPEC section 1 (and F_dr, A of section 4) at exact f32 inputs.")
+    write("golden_medium.csv", header, rows, "Derived quantities of method §1 (and F_dr, A of section 4) at exact f32 inputs.")
 
 
 # ---------------------------------------------------------------------------------------
-# SPEC section 2: Henyey-Greenstein evaluation.
+# method §2: Henyey-Greenstein evaluation.
 
 
 def hg(g, cos):
@@ -296,11 +296,11 @@ def gen_hg():
     rows.append(["one_minus_cos", h32(gb), h32(ab), fmt(hg(g, 1 - a)), "peak_from_ends",
                  "g = 0.999999, 1 - cos = 1e-12: cos rounds to 1, the distance does not"])
     write("golden_hg_eval.csv", header, rows,
-          "Henyey-Greenstein p(cos theta), SPEC section 2; x is cos, 1 - cos or 1 + cos by `form`.")
+          "Henyey-Greenstein p(cos theta), method §2; x is cos, 1 - cos or 1 + cos by `form`.")
 
 
 # ---------------------------------------------------------------------------------------
-# SPEC section 3: free flight.
+# method §3: free flight.
 
 
 def gen_flight():
@@ -320,11 +320,11 @@ def gen_flight():
             elif xs == "5.9604644775390625e-8" and ss == "1":
                 case, reason = "xi_min", "xi = 2^-24: log1p keeps the digits 1 - xi would round"
             rows.append([h32(sb), h32(xb), fmt(t), case, reason])
-    write("golden_free_flight.csv", header, rows, "Free flight t = -ln(1 - xi)/sigma_t, SPEC section 3.")
+    write("golden_free_flight.csv", header, rows, "Free flight t = -ln(1 - xi)/sigma_t, method §3.")
 
 
 # ---------------------------------------------------------------------------------------
-# SPEC section 4: Fresnel and F_dr.
+# method §4: Fresnel and F_dr.
 
 ETAS = ["0.6666667", "0.7692308", "0.8", "1", "1.0001", "1.3", "1.5", "2.4", "5"]
 COS_I = ["0", "1e-6", "1e-3", "0.1", "0.3", "0.5", "0.6", "0.63", "0.64", "0.7", "0.9",
@@ -372,7 +372,7 @@ def gen_fresnel():
                     reason = "one f32 ulp from the critical cosine: TIR or a steep F_r"
                 row(eb, eta, bb, c, case, reason)
     write("golden_fresnel.csv", header, rows,
-          "Unpolarised Fresnel F_r(eta, cos_i) and cos_t, SPEC section 4 (cos_t = 0 under TIR).")
+          "Unpolarised Fresnel F_r(eta, cos_i) and cos_t, method §4 (cos_t = 0 under TIR).")
 
 
 def gen_f_dr():
@@ -392,11 +392,11 @@ def gen_f_dr():
             case, reason = "fit_above_one", "eta = 5: the fit is 1.07; clamped to F_DR_MAX"
         rows.append([h32(eb), fmt(fit), fmt(exact), case, reason])
     write("golden_f_dr.csv", header, rows,
-          "Diffuse Fresnel reflectance F_dr, SPEC section 4: the Egan-Hilgeman fit (clamped to [0, F_DR_MAX]) and 2 int F_r(1/eta, mu) mu dmu.")
+          "Diffuse Fresnel reflectance F_dr, method §4: the Egan-Hilgeman fit (clamped to [0, F_DR_MAX]) and 2 int F_r(1/eta, mu) mu dmu.")
 
 
 # ---------------------------------------------------------------------------------------
-# SPEC section 5: the dipole.
+# method §5: the dipole.
 
 
 def G(s, z, r):
@@ -438,7 +438,7 @@ def gen_rd():
             elif rs == "100" and m.name == "ratio1":
                 case, reason = "far_tail", "r = 100 l' in an absorbing medium: e^(-120); deep but normal"
             rows.append(medium_cols(m) + [h32(rb), fmt(rd), case, reason])
-    write("golden_rd.csv", header, rows, "Jensen dipole R_d(r), SPEC section 5, r = k l' rounded to f32.")
+    write("golden_rd.csv", header, rows, "Jensen dipole R_d(r), method §5, r = k l' rounded to f32.")
 
 
 RINGS = [("0", "0.1"), ("0.1", "0.2"), ("0.5", "0.6"), ("1", "1.1"), ("1", "1.0001"),
@@ -472,7 +472,7 @@ def gen_rd_ring():
                 case, reason = "tail_sa0", "sigma_tr = 0 tail: (z/2)/d_a; the slowest decay"
             rows.append(medium_cols(m) + [h32(ab), h32(bb), fmt(ring), case, reason])
     assert checked > 20
-    write("golden_rd_ring.csv", header, rows, "Exact ring integrals of R_d over [r_a, r_b), SPEC section 5 (r_b = inf: the tail).")
+    write("golden_rd_ring.csv", header, rows, "Exact ring integrals of R_d over [r_a, r_b), method §5 (r_b = inf: the tail).")
 
 
 def gen_rd_total():
@@ -490,7 +490,7 @@ def gen_rd_total():
             assert close(closed, m.ralb * pair_total, mpf("1e-40"))
         rows.append(medium_cols(m) + [fmt(closed), fmt(pair_total), "", ""])
     write("golden_rd_total.csv", header, rows,
-          "Total diffuse reflectance (alpha'/2)(1 + e^(-4/3 A sqrt(3(1 - alpha'))))e^(-sqrt(3(1 - alpha'))), SPEC section 5, and the unit pair's total.")
+          "Total diffuse reflectance (alpha'/2)(1 + e^(-4/3 A sqrt(3(1 - alpha'))))e^(-sqrt(3(1 - alpha'))), method §5, and the unit pair's total.")
 
 
 def gen_rda():
@@ -508,9 +508,9 @@ def gen_rda():
                 if m.name == "e1" and zs == "1e-6" and rs == "0":
                     case, reason = "min_depth_r0", "z_ra = MIN_SOURCE_DEPTH l'; r = 0: the real term ~ 1/z^2 = 1e12"
                 elif m.name == "e1" and zs == "1" and rs == "1":
-                    case, reason = "z_mfp", "z_ra = l': R_da = R_d / alpha' (SPEC section 6's Choice)"
+                    case, reason = "z_mfp", "z_ra = l': R_da = R_d / alpha' (method §6's Choice)"
                 rows.append(medium_cols(m) + [h32(zb), h32(rb), fmt(v), case, reason])
-    write("golden_rda.csv", header, rows, "Corrected dipole R_da(r; z_ra) = G_{z_ra}(r) + G_{z_ra + 4AD}(r), SPEC section 6.")
+    write("golden_rda.csv", header, rows, "Corrected dipole R_da(r; z_ra) = G_{z_ra}(r) + G_{z_ra + 4AD}(r), method §6.")
 
 
 # One source term at f64 inputs (sigma_tr, z, r): the kernel's f64 functions.
@@ -546,11 +546,11 @@ def gen_source():
             rows.append([h64(sb), h64(zb), h64(rb), h64(rbb), fmt(G(s, z, r)), fmt(ring), fmt(cdf),
                          fmt(ccdf), case, reason])
     write("golden_source.csv", header, rows,
-          "One unit-power source term at f64 inputs, SPEC section 5: G_z(r), ring [r, r_b), CDF and CCDF at r.")
+          "One unit-power source term at f64 inputs, method §5: G_z(r), ring [r, r_b), CDF and CCDF at r.")
 
 
 def radius_lambert(s, z, u):
-    """r with (z/d) e^(-s (d - z)) = u, by SPEC section 5's Lambert W."""
+    """r with (z/d) e^(-s (d - z)) = u, by method §5's Lambert W."""
     if s == 0:
         d = z / u
         return mpmath.sqrt((d - z) * (d + z))
@@ -612,7 +612,7 @@ def gen_radius():
                 case, reason = "u_near_1", "u = 1 - 1.1e-16: r = 1.5e-8; d - z must not cancel"
             rows.append([h64(sb), h64(zb), h64(ub), fmt(via_root), case, reason])
     write("golden_radius.csv", header, rows,
-          "Inverse radial CDF of one source term, SPEC section 5: the r with (z/d) e^(-sigma_tr (d - z)) = u (u = 1 - xi), f64 inputs.")
+          "Inverse radial CDF of one source term, method §5: the r with (z/d) e^(-sigma_tr (d - z)) = u (u = 1 - xi), f64 inputs.")
 
 
 def gen_sample_radius():
@@ -635,7 +635,7 @@ def gen_sample_radius():
                 rows.append(medium_cols(m) + [h32(xtb), h32(xrb), "real" if real else "virtual",
                                               fmt(r), "", ""])
     write("golden_sample_radius.csv", header, rows,
-          "Dipole::sample_radius at f32 xi (term by xi_term < P(real), radius by the inverse CDF at u = 1 - xi_radius), SPEC section 5.")
+          "Dipole::sample_radius at f32 xi (term by xi_term < P(real), radius by the inverse CDF at u = 1 - xi_radius), method §5.")
 
 
 def gen_w_iso():
@@ -648,7 +648,7 @@ def gen_w_iso():
             if m.name == "ss0" and ws == "1":
                 case, reason = "ss0", "sigma_s = 0: alpha' = 0; w_iso = 0"
             rows.append(medium_cols(m) + [h32(wb), fmt(w * m.ralb), case, reason])
-    write("golden_w_iso.csv", header, rows, "w_iso = w alpha', SPEC section 6.")
+    write("golden_w_iso.csv", header, rows, "w_iso = w alpha', method §6.")
 
 
 def main():

@@ -70,7 +70,7 @@ const HALF_ULP_F32: f64 = 5.960_464_477_539_063e-8;
 /// Every budget, by function. `tests/goldens.rs` fails if a table uses a function missing
 /// here or if a budget is not used by any table.
 pub const BUDGETS: &[Budget] = &[
-    // ---- SPEC §1: media (derived in f64, stored as f32) ----
+    // ---- method §1: media (derived in f64, stored as f32) ----
     Budget {
         function: "medium.derived",
         measure: Relative,
@@ -92,7 +92,7 @@ pub const BUDGETS: &[Budget] = &[
         measured: 4.3e-7,
         why: "A = (1 + F)/(1 − F) from the f32-rounded F_dr: amplifies its ½ ulp by 2F/(1 − F²), 40× at F = 0.976 (η = 3.5)",
     },
-    // ---- SPEC §2: Henyey-Greenstein ----
+    // ---- method §2: Henyey-Greenstein ----
     Budget {
         function: "hg_eval",
         measure: Relative,
@@ -119,14 +119,14 @@ pub const BUDGETS: &[Budget] = &[
         measure: Absolute,
         max: 1e-6,
         measured: 1.9e-7,
-        why: "SPEC §2's requirement: |sampled quantile − exact quantile| ≤ 1e-6 for every g in (−1, 1)",
+        why: "method §2's requirement: |sampled quantile − exact quantile| ≤ 1e-6 for every g in (−1, 1)",
     },
     Budget {
         function: "sample_hg_cos.ends",
         measure: RelativeAbove(1e-37),
         max: 1e-6,
         measured: 3.3e-7,
-        why: "a = 1 − cos and b = 1 + cos are products of positive factors, each a few ulps relative (SPEC §2)",
+        why: "a = 1 − cos and b = 1 + cos are products of positive factors, each a few ulps relative (method §2)",
     },
     Budget {
         function: "sample_hg_cos.sin2_theta",
@@ -149,7 +149,7 @@ pub const BUDGETS: &[Budget] = &[
         measured: 1.2e-7,
         why: "the CDF at an f32 cos, division-free form: a few ulps relative, ≤ 1 ulp absolute near 1",
     },
-    // ---- SPEC §3: free flight ----
+    // ---- method §3: free flight ----
     Budget {
         function: "sample_free_flight",
         measure: Relative,
@@ -157,7 +157,7 @@ pub const BUDGETS: &[Budget] = &[
         measured: 8.0e-8,
         why: "−ln(1 − ξ)/σt: libm's logf(1 − ξ) where 1 − ξ is exact (the unit_f32 grid, ξ ≥ ½), else log1pf(−ξ), both < 1 ulp, and one division",
     },
-    // ---- SPEC §4: Fresnel ----
+    // ---- method §4: Fresnel ----
     Budget {
         function: "fresnel.reflectance",
         measure: RelativeAbove(1e-30),
@@ -193,7 +193,7 @@ pub const BUDGETS: &[Budget] = &[
         measured: 3.7e-8,
         why: "512-panel Simpson of 2∫F_r μ dμ, one f32 rounding; near η = 1 the grazing layer of F_r is under-resolved: 3.7e-8 at η = 1 ± 1e-4 (the kernel's doc says < 1e-9)",
     },
-    // ---- SPEC §5: the dipole (media in f32) ----
+    // ---- method §5: the dipole (media in f32) ----
     Budget {
         function: "rd",
         measure: RelativeAbove(1.2e-38),
@@ -236,7 +236,7 @@ pub const BUDGETS: &[Budget] = &[
         measured: 8.6e-8,
         why: "the inverse CDF in f64 from f32 σtr and z, rounded to f32: the medium's rounding with condition ≈ 1 + σtr r",
     },
-    // ---- SPEC §5: one source term at f64 inputs ----
+    // ---- method §5: one source term at f64 inputs ----
     Budget {
         function: "source_term",
         measure: Relative,
@@ -272,7 +272,7 @@ pub const BUDGETS: &[Budget] = &[
         measured: 1.4e-15,
         why: "Wright ω guess plus two Newton steps on τ + log1p(τ/a) = −ln u: full f64 precision of d − z, then r = sqrt(t(t + 2z))",
     },
-    // ---- SPEC §6 ----
+    // ---- method §6 ----
     Budget {
         function: "w_iso",
         measure: Relative,

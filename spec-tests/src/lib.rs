@@ -11,7 +11,7 @@
 //! |---|---|
 //! | [`budgets`] | the error budget of every function in the golden tables, with its reason |
 //! | [`golden`] | reads the CSV tables that `reference/generate_goldens.py` writes |
-//! | [`ring_tally`] | a radial ring histogram for the E1 snapshot (SPEC §9) |
+//! | [`ring_tally`] | a radial ring histogram for the E1 snapshot (method §9) |
 //! | [`fuzz_bodies`] | one function per fuzz target, asserting the properties |
 //! | [`bytes`] | deterministic pseudo-random byte strings for replaying the fuzz bodies |
 //!

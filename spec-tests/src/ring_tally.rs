@@ -1,4 +1,4 @@
-//! A radial ring histogram for E1 (SPEC §9): a pencil beam at normal incidence on the
+//! A radial ring histogram for E1 (method §9): a pencil beam at normal incidence on the
 //! half-space, the diffuse reflectance R(r) per unit area per incident photon in rings of
 //! width Δr around the beam, by pure Monte Carlo and by the hybrid method.
 //!
@@ -7,7 +7,7 @@
 //! adds `w_iso` times the corrected dipole: for the `paper` placement, whose dipole is
 //! centred on the entry point (the beam axis), exactly, ring by ring, with
 //! [`DipolePair::ring`]; for `nearest`, whose dipole is centred elsewhere, by sampling
-//! [`RingTally::NEAREST_SAMPLES`] surface points exactly from its radial profile (SPEC
+//! [`RingTally::NEAREST_SAMPLES`] surface points exactly from its radial profile (method
 //! §5) from a stream of the tally's own, each carrying `w_iso · total / samples`.
 
 use sss_kernel::dipole::{Dipole, DipolePair};

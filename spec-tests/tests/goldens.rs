@@ -96,7 +96,7 @@ const REGRESSIONS: &[(&str, &str)] = &[
     ("golden_rd_ring.csv", "tail_sa0"),  // sigma_tr = 0 tail: (z/2)/d_a, the slowest decay
     // golden_rda.csv
     ("golden_rda.csv", "min_depth_r0"), // z_ra = 1e-6 l', r = 0: the real term ~ 1/z^2 = 1e12
-    ("golden_rda.csv", "z_mfp"),        // z_ra = l': R_da = R_d / alpha' (SPEC §6's Choice)
+    ("golden_rda.csv", "z_mfp"),        // z_ra = l': R_da = R_d / alpha' (method §6's Choice)
     // golden_source.csv
     ("golden_source.csv", "sigma_tr0_r0"), // sigma_tr = 0, r = 0: z/(4 pi z^3), CDF 0
     ("golden_source.csv", "cdf_small"),    // r = 1e-8 z: CDF = 1e-16, expm1/log1p only

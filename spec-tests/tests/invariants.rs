@@ -1,4 +1,4 @@
-//! proptest invariants of the kernel (SPEC §2–6), with a fixed seed so that every run
+//! proptest invariants of the kernel (method §2–6), with a fixed seed so that every run
 //! draws the same cases (no failure persistence: a failure prints its minimal case, which
 //! belongs in `goldens.rs` or here as a regression).
 //!
@@ -113,7 +113,7 @@ proptest! {
         }
     }
 
-    /// |ω'| = 1 within 1e-6 for unit ω (SPEC §2), and ω·ω' is the sampled cos θ.
+    /// |ω'| = 1 within 1e-6 for unit ω (method §2), and ω·ω' is the sampled cos θ.
     #[test]
     fn sampled_directions_are_unit(g in g(), w in unit_vector(), xi1 in xi(), xi2 in xi()) {
         let s = sample_hg(g, w, xi1, xi2);

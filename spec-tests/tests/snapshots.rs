@@ -1,6 +1,6 @@
 //! insta snapshots (committed under `tests/snapshots/`): fixed-seed E1 tables for pure
 //! Monte Carlo and the hybrid (both placements), and the first outputs of every sampler
-//! as hex bit patterns (value stability, SPEC §8).
+//! as hex bit patterns (value stability, method §8).
 //!
 //! A changed snapshot is a value-breaking change of the kernel: review it with
 //! `cargo insta review` (or `INSTA_UPDATE=always cargo test -p sss-spec-tests --test

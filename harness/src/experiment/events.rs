@@ -1,4 +1,4 @@
-//! E2 (SPEC §9, the paper's Fig. 6a): the cost of a photon, as the mean number of
+//! E2 (method §9, the paper's Fig. 6a): the cost of a photon, as the mean number of
 //! scattering events per photon, against σs/σa and g, for pure Monte Carlo with **analog**
 //! absorption (a photon is absorbed with probability 1 − α at each event, or leaves) and
 //! for the hybrid method (implicit absorption, `paper` placement: events until it

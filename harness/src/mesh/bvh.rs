@@ -1,6 +1,6 @@
 //! A bounding-volume hierarchy over the triangles of a closed mesh, with the four queries the
 //! walks and the renderer need: closest hit, any hit (occlusion), the exact
-//! ball-versus-triangles test (SPEC §6's core switch) and the closest surface point (the
+//! ball-versus-triangles test (method §6's core switch) and the closest surface point (the
 //! `nearest` source placement).
 //!
 //! ## Why our own BVH, not a crate

@@ -1,4 +1,4 @@
-//! The paper's nearest-vertex k-d tree (SPEC §6, "Surface distance"): the distance to the
+//! The paper's nearest-vertex k-d tree (method §6, "Surface distance"): the distance to the
 //! surface is approximated by the distance to the nearest mesh vertex, which is good when
 //! the vertex spacing is well below the core depth ℓ'. Kept as an option, for comparison
 //! with the exact BVH queries.

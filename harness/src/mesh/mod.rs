@@ -1,5 +1,5 @@
 //! Triangle meshes: loading (OBJ, PLY, OFF), validation, and the geometry queries that the
-//! walks need (SPEC §6), over a BVH or the paper's nearest-vertex k-d tree.
+//! walks need (method §6), over a BVH or the paper's nearest-vertex k-d tree.
 //!
 //! * [`Mesh`]: positions and triangles, with [`Mesh::load`] (by extension), the affine
 //!   [`Mesh::transform`], [`Mesh::bounds`], [`Mesh::surface_area`], [`Mesh::signed_volume`]

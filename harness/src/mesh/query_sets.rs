@@ -1,5 +1,5 @@
 //! Fixed query workloads for the BVH's benchmark (`benches/bvh.rs`), its instruction-count
-//! driver (`examples/bvh_profile.rs`) and tests: the query kinds of issue 7, drawn from one
+//! driver (`examples/bvh_profile.rs`) and tests: the benchmark's query kinds, drawn from one
 //! seeded stream so that every tool measures the same queries.
 
 use sss_kernel::rng::{stream, unit_f32, Stream};

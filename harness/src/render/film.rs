@@ -1,7 +1,7 @@
 //! The film: per-pixel sums in exact fixed point, sample passes, and the rule that makes
 //! an image bit-identical for any thread count, tile order or split into shards.
 //!
-//! ## Streams and passes (SPEC §8)
+//! ## Streams and passes (method §8)
 //! Sample k of pixel p (p = row · width + column) draws from the kernel stream
 //! `stream(seed, k · (width · height) + p)` ([`stream_index`]). Samples are grouped into
 //! **passes** of [`PASS_SPP`] samples per pixel: pass q holds samples

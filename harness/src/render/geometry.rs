@@ -4,7 +4,7 @@
 //! * [`Geometry::hit_from_outside`]: the closest point where a ray from outside (a camera
 //!   ray) enters the medium, with the outward normal there;
 //! * [`Geometry::probe`]: every crossing of a segment with the surface, for the
-//!   incidence-point sampling of SPEC §7 (pbrt-v3's `SeparableBSSRDF::Sample_Sp` chains
+//!   incidence-point sampling of method §7 (pbrt-v3's `SeparableBSSRDF::Sample_Sp` chains
 //!   intersections along its probe segment in the same way);
 //! * [`Geometry::occluded`]: whether the medium itself blocks a light ray leaving a
 //!   surface point (self-shadowing; never for the convex analytic shapes).
@@ -37,7 +37,7 @@ pub trait Geometry: Surface + Sync {
     /// Appends to `hits` every point where the segment from `a` to `b` crosses the
     /// surface, each with its outward normal and `distance` = its parameter along the
     /// segment measured from `a` (in length units), in any order; `hits` is not cleared.
-    /// Used by the incidence-point sampler (SPEC §7); a degenerate segment (`a == b`) has
+    /// Used by the incidence-point sampler (method §7); a degenerate segment (`a == b`) has
     /// no hits.
     fn probe(&self, a: Vec3, b: Vec3, hits: &mut Vec<SurfacePoint>);
 

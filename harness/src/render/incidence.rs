@@ -1,4 +1,4 @@
-//! Sampling the incidence point x_i on the surface around a centre c (SPEC §7), the way
+//! Sampling the incidence point x_i on the surface around a centre c (method §7), the way
 //! pbrt-v3's `SeparableBSSRDF::Sample_Sp` / `Pdf_Sp` do, with the exact radial profile of
 //! the kernel's dipole pair.
 //!

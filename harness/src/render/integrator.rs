@@ -1,4 +1,4 @@
-//! The three subsurface estimators, per camera sample (SPEC §5–7).
+//! The three subsurface estimators, per camera sample (method §5–7).
 //!
 //! Every sample: a camera ray (box filter: uniform in the pixel), its entry point x_o
 //! from outside ([`Geometry::hit_from_outside`]; a miss is background 0), the
@@ -8,14 +8,14 @@
 //! * **MC**: the kernel's eye walk, pure Monte Carlo, with next-event estimation through
 //!   the straight-line connection ([`StraightConnection`]).
 //! * **Hybrid**: the same walk with the switch rule; at a switch the hand-off samples x_i
-//!   around the source's dipole centre by SPEC §7 ([`IncidenceSampler`]) from the
+//!   around the source's dipole centre by method §7 ([`IncidenceSampler`]) from the
 //!   source's corrected-dipole profile and adds
 //!   `L_ud = w_iso · R_da(‖x_i − c‖; z_ra) · F_t(η, ω_i) E(x_i) / (π · pdf(x_i))`.
 //! * **Jensen**: S⁽¹⁾ + S_d. S⁽¹⁾: s_o' sampled along the refracted eye ray with pdf
 //!   σt e^(−σt s_o') (a sample beyond the ray's exit from the medium scores 0), the
 //!   straight-line connection to a light, `(σs/σt) F_t(ω_o) p(ω_i'·ω_o') · value`, where
 //!   the connection's value carries F_t(ω_i) e^(−σt s_i') L_i; this is exactly what MC's
-//!   first next-event estimate computes. S_d: x_i sampled around x_o by SPEC §7 from
+//!   first next-event estimate computes. S_d: x_i sampled around x_o by method §7 from
 //!   R_d's profile, `(1/π) F_t(η, ω_o) R_d(‖x_i − x_o‖) · F_t(η, ω_i) E(x_i) / pdf`.
 //!
 //! **Choice (radiance across the boundary).** The eye walk (and S⁽¹⁾, the same estimator
@@ -53,7 +53,7 @@ use crate::method::{Method, SingleScatter};
 /// 1/π.
 const INV_PI: f64 = std::f64::consts::FRAC_1_PI;
 
-/// The hybrid's hand-off over the renderer's geometry (SPEC §6–7): x_i by the incidence
+/// The hybrid's hand-off over the renderer's geometry (method §6–7): x_i by the incidence
 /// sampler around the source's centre, from its corrected-dipole profile.
 pub struct ProbeHandoff<'a, G: ?Sized> {
     /// The medium's surface.

@@ -18,7 +18,7 @@
 //! 2. the light reaches x_b unless an occluder or the medium itself blocks the segment
 //!    from x_b to the light;
 //! 3. it crosses the boundary with F_t(η, cos_b) (light arriving from outside at cos_b);
-//! 4. inside it travels the refracted distance of SPEC §5,
+//! 4. inside it travels the refracted distance of method §5,
 //!    s' = s cos_b / sqrt(1 − (1/η)² (1 − cos_b²)), attenuated by e^(−σt s'), along the
 //!    refracted direction ω_i' = refract(−ω, n_b, η), which is what the phase function
 //!    sees;

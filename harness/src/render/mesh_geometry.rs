@@ -43,7 +43,7 @@ pub struct MeshGeometry {
     /// every time.
     grid: Option<Arc<DistanceGrid>>,
     /// The paper's nearest-vertex k-d tree: when present it answers the core test and the
-    /// closest point instead of the BVH (SPEC §6, "Surface distance"; for comparison).
+    /// closest point instead of the BVH (method §6, "Surface distance"; for comparison).
     vertices: Option<Arc<VertexKdTree>>,
 }
 

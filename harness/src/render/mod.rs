@@ -1,11 +1,11 @@
 //! The renderer: pure Monte Carlo, hybrid and Jensen images of a medium under point and
-//! directional lights (SPEC §5–7), over any [`Geometry`].
+//! directional lights (method §5–7), over any [`Geometry`].
 //!
 //! * [`geometry`]: the [`Geometry`] trait (the kernel's `Surface` plus camera-ray, probe
 //!   and self-shadow queries), its analytic implementations, and [`SceneSurface`];
 //! * [`camera`], [`light`], [`material`]: cameras, lights and occluders with the shared
 //!   straight-line light connection, media per RGB channel and Jensen's presets;
-//! * [`incidence`]: the incidence-point sampler of SPEC §7;
+//! * [`incidence`]: the incidence-point sampler of method §7;
 //! * [`integrator`]: the per-sample estimators;
 //! * [`film`]: exact per-pixel sums, passes, streams ([`film`] states the determinism
 //!   rule);

@@ -1,6 +1,6 @@
 //! Sharded runs: one run split across processes or machines, each writing a **partial
 //! file**, merged by `sss merge` into exactly the result the unsharded run gives, bit for
-//! bit (SPEC §8).
+//! bit (method §8).
 //!
 //! ## Shards
 //! (For `sss slab`; a render's chunks are its sample passes: [`render`].) A run of `P` photons has `C = ⌈P / 4096⌉` chunks ([`crate::parallel`]). Shard `I` of

@@ -1,4 +1,4 @@
-//! The surface of the medium, as the walks see it (SPEC §6): where a segment leaves the
+//! The surface of the medium, as the walks see it (method §6): where a segment leaves the
 //! medium, whether a ball around a point is free of surface (the core-region test), and the
 //! surface point nearest to a point (the `nearest` source placement).
 //!
@@ -40,7 +40,7 @@ pub trait Surface {
     fn intersect(&self, origin: Vec3, direction: Vec3, t_max: f32) -> Option<SurfacePoint>;
 
     /// Whether the closed ball of radius `radius` around `point` contains no surface: the
-    /// core-region test of SPEC §6 (`point` is in the core iff this holds for the core
+    /// core-region test of method §6 (`point` is in the core iff this holds for the core
     /// depth). Exact for the analytic shapes.
     fn ball_is_free(&self, point: Vec3, radius: f32) -> bool;
 

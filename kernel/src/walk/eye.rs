@@ -1,5 +1,5 @@
 //! The eye walk: a path from the camera, with next-event estimation at every scattering
-//! event and, for the hybrid, the uniform-diffuse hand-off L_ud on a switch (SPEC §6–7).
+//! event and, for the hybrid, the uniform-diffuse hand-off L_ud on a switch (method §6–7).
 
 use glam::Vec3;
 use rand_core::Rng;
@@ -33,7 +33,7 @@ pub trait Connection {
 }
 
 /// The uniform-diffuse radiance L_ud of an isotropic source, as seen from the eye path's
-/// entry point (SPEC §6): the renderer samples the incidence point x_i on its surface.
+/// entry point (method §6): the renderer samples the incidence point x_i on its surface.
 pub trait Handoff {
     /// L_ud for `source`, weight w_iso included.
     fn uniform_diffuse<R: Rng + ?Sized>(&mut self, source: &IsotropicSource, rng: &mut R) -> f32;
@@ -47,7 +47,7 @@ pub trait Irradiance {
 }
 
 /// The kernel's hand-off for a planar surface (the half-space): x_i sampled exactly from
-/// the source's corrected dipole on the plane through its centre (SPEC §7 on a plane).
+/// the source's corrected dipole on the plane through its centre (method §7 on a plane).
 ///
 /// With r sampled from the radial profile of R_da and φ uniform, the area pdf of x_i is
 /// R_da(r)/R_da,total, so `L_ud = w_iso · R_da(r) · E F_t / (π · pdf) = w_iso · R_da,total ·
@@ -193,7 +193,7 @@ where
             if let Some(light) = connection.sample_light(point, rng) {
                 // Light propagating along `light.direction` scatters into the reversed eye
                 // direction −incoming: cos θ = light.direction · (−incoming) in the
-                // propagation convention of SPEC §2.
+                // propagation convention of method §2.
                 let cos_theta = -light.direction.dot(incoming);
                 let phase = hg_eval(g, cos_theta);
                 directional += f64::from(weight)

@@ -1,4 +1,4 @@
-//! The path walks (SPEC §6): pure Monte Carlo and hybrid, from the light ([`photon`]) and
+//! The path walks (method §6): pure Monte Carlo and hybrid, from the light ([`photon`]) and
 //! from the eye ([`eye`]), generic over the [`Surface`](crate::geometry::Surface), the
 //! [`Tally`] and the random-number generator.
 //!
@@ -46,7 +46,7 @@ pub enum Absorption {
     Analog,
 }
 
-/// The knobs of a walk (SPEC §6, "Path bounds").
+/// The knobs of a walk (method §6, "Path bounds").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WalkConfig {
     /// Pure Monte Carlo or hybrid.
@@ -126,7 +126,7 @@ impl PathStart {
 /// How light arriving from outside along `incident` (unit, `incident · normal < 0`)
 /// enters through a smooth boundary with outward unit `normal` and relative index η:
 /// the refracted direction, the transmitted fraction F_t(η, cos_i) and the specular
-/// fraction F_r = 1 − F_t (SPEC §4; MCML's deterministic specular term).
+/// fraction F_r = 1 − F_t (method §4; MCML's deterministic specular term).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Refraction {
     /// Unit propagation direction inside the medium.

@@ -110,7 +110,7 @@ where
         let distance = sample_free_flight_bits(sigma_t, rng.next_u32());
 
         if let Some(hit) = surface.intersect(position, direction, distance) {
-            // Probabilistic Fresnel (SPEC §4): reflect with F_r(1/η, cos_i), else leave.
+            // Probabilistic Fresnel (method §4): reflect with F_r(1/η, cos_i), else leave.
             let cos_i = direction.dot(hit.normal);
             let (reflects, outside) = if matched {
                 (false, direction)

@@ -1,4 +1,4 @@
-//! The photon walk: a path from the light, pure Monte Carlo or hybrid (SPEC §6).
+//! The photon walk: a path from the light, pure Monte Carlo or hybrid (method §6).
 
 use rand_core::Rng;
 

@@ -76,7 +76,7 @@ pub enum Outcome {
 /// (the killed weight, minus the weight added to survivors); it is zero in expectation,
 /// which is what makes roulette unbiased. `dipole` is w_iso, the power handed to the
 /// corrected dipole; the rest of the switching path's weight, w(1 − α'), is booked as
-/// absorbed (SPEC §6).
+/// absorbed (method §6).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Ledger {
     /// w_in, the weight that entered.

@@ -1,4 +1,4 @@
-//! SPEC §8's golden workload on a bare-metal Cortex-M4F.
+//! method §8's golden workload on a bare-metal Cortex-M4F.
 //!
 //! Runs every part of `sss_golden` on `thumbv7em-none-eabihf` (hardware f32, soft-float
 //! f64), prints the same report as the host's `golden` binary to the semihosting stdout —

@@ -1,6 +1,6 @@
 //! # sss-golden
 //!
-//! The cross-platform determinism check of SPEC §8: a fixed workload over `sss-kernel`
+//! The cross-platform determinism check of method §8: a fixed workload over `sss-kernel`
 //! and one 64-bit FNV-1a hash over the bit patterns of everything it computes. The same
 //! hash must come out on x86_64 Linux, aarch64 Linux, a bare-metal Cortex-M4F
 //! (`thumbv7em-none-eabihf`) and wasm32-wasip1, in release and debug builds; the expected

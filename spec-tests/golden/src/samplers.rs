@@ -31,7 +31,7 @@ use crate::media::{medium_or_hash_error, MEDIA};
 const SAMPLER_SEED: u64 = 0x0005_EED0_0000_0001;
 
 /// The anisotropies every HG function is evaluated at: both signs, the small-|g| and the
-/// |g| → 1 regimes of SPEC §2, and the clamp limit.
+/// |g| → 1 regimes of method §2, and the clamp limit.
 pub const G_GRID: [f32; 17] = [
     -G_LIMIT, -0.999_999, -0.999, -0.9, -0.5, -0.1, -1e-3, -1e-7, 0.0, 1e-7, 1e-3, 0.1, 0.3, 0.5,
     0.9, 0.999, 0.999_999,
@@ -77,7 +77,7 @@ fn test_vectors() -> [Vec3; 10] {
 }
 
 /// Part `rng`: SplitMix64 mixing, stream states, the first raw outputs and unit floats of
-/// several streams (SPEC §8).
+/// several streams (method §8).
 pub fn part_rng(h: &mut Hasher) {
     for seed in [0_u64, 1, 0x5eed, 0x0123_4567_89ab_cdef, u64::MAX] {
         for index in [0_u64, 1, 2, 1000, u64::MAX] {
@@ -101,7 +101,7 @@ pub fn part_rng(h: &mut Hasher) {
 }
 
 /// Part `phase`: the HG cosine sampler and its inverse and pdf over the (g, ξ) grid, and
-/// the direction sampler around several incoming directions (SPEC §2).
+/// the direction sampler around several incoming directions (method §2).
 pub fn part_phase(h: &mut Hasher) {
     for &g in &G_GRID {
         for_each_xi(|xi| {
@@ -143,7 +143,7 @@ pub fn part_phase(h: &mut Hasher) {
 }
 
 /// Part `flight`: free-flight distances and their transmittance, pdf and inverse
-/// (SPEC §3), for several σt including an invalid one.
+/// (method §3), for several σt including an invalid one.
 pub fn part_flight(h: &mut Hasher) {
     for sigma_t in [1e-3_f32, 0.1, 1.0, 2.5, 100.0, 1e6, 0.0, -1.0] {
         for_each_xi(|xi| {
@@ -160,7 +160,7 @@ pub fn part_flight(h: &mut Hasher) {
     }
 }
 
-/// Part `frame`: unit vectors and the Duff et al. orthonormal frames (SPEC §2).
+/// Part `frame`: unit vectors and the Duff et al. orthonormal frames (method §2).
 pub fn part_frame(h: &mut Hasher) {
     let vectors = test_vectors();
     for &v in &vectors {
@@ -195,7 +195,7 @@ const ETA_GRID: [f32; 12] = [
 ];
 
 /// Part `fresnel`: exact Fresnel over an (η, cos θ) grid, refraction and reflection, the
-/// F_dr fit and exact integral, and A (SPEC §4).
+/// F_dr fit and exact integral, and A (method §4).
 pub fn part_fresnel(h: &mut Hasher) {
     for &eta in &ETA_GRID {
         for k in 0..=64_u16 {
@@ -263,7 +263,7 @@ pub fn hash_medium_error(h: &mut Hasher, e: MediumError) {
     }
 }
 
-/// Hashes every derived quantity of a medium (SPEC §1).
+/// Hashes every derived quantity of a medium (method §1).
 pub fn hash_medium(h: &mut Hasher, m: &Medium) {
     h.f32(m.sigma_a());
     h.f32(m.sigma_s());
@@ -388,7 +388,7 @@ fn hash_pair(h: &mut Hasher, pair: &DipolePair, fine: bool) {
 
 /// Part `dipole`: the Jensen dipole tables of the media (R_d, ring integrals, totals, the
 /// exact radial sampler), the corrected pairs R_da at several depths, and the single
-/// source terms at their edges (SPEC §5–6).
+/// source terms at their edges (method §5–6).
 pub fn part_dipole(h: &mut Hasher) {
     for spec in &MEDIA {
         let Some(m) = medium_or_hash_error(h, spec) else {
@@ -449,7 +449,7 @@ pub fn part_dipole(h: &mut Hasher) {
     }
 }
 
-/// Part `lambert`: the Wright omega function and W₀ over their whole range (SPEC §5).
+/// Part `lambert`: the Wright omega function and W₀ over their whole range (method §5).
 pub fn part_lambert(h: &mut Hasher) {
     let edges = [
         f64::NEG_INFINITY,
@@ -534,7 +534,7 @@ fn hash_surface<S: Surface>(h: &mut Hasher, surface: &S) {
 }
 
 /// Part `hybrid`: the analytic surfaces' queries, the switch rule, p_iso, w_iso and both
-/// source placements (SPEC §6).
+/// source placements (method §6).
 pub fn part_hybrid(h: &mut Hasher) {
     hash_surface(h, &HalfSpace);
     hash_surface(h, &Slab::new(2.0));

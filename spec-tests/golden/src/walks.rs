@@ -1,6 +1,6 @@
 //! The walk parts of the workload: photon walks (pure Monte Carlo and hybrid with both
 //! source placements) and eye walks, on the half-space and on the wedge of opening angle
-//! 0.3 rad, each photon on its own stream `rng::stream(seed, index)` (SPEC §8).
+//! 0.3 rad, each photon on its own stream `rng::stream(seed, index)` (method §8).
 //!
 //! Every tally callback is hashed in order (exit point, direction and weight; switch
 //! sources; absorption, roulette and truncation), then each walk's summary (events,

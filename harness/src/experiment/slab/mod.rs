@@ -1,4 +1,4 @@
-//! E1 (SPEC §9, the paper's Fig. 5a): a pencil beam at normal incidence on a
+//! E1 (method §9, the paper's Fig. 5a): a pencil beam at normal incidence on a
 //! semi-infinite half-space; the radially resolved diffuse reflectance R(r) by pure Monte
 //! Carlo, by the hybrid method (either source placement) and by the Jensen dipole.
 //!
@@ -14,7 +14,7 @@
 //! * **Dipole** (**choice**): Jensen's R_d is the response to unit power *entering* the
 //!   medium, so to compare with MC per incident photon it is multiplied by the entry's
 //!   F_t: R(r) = F_t · ∫ R_d 2πr dr / area (exact ring integral), `rd_total` = F_t ·
-//!   closed form (SPEC §5). At η = 1, F_t = 1.
+//!   closed form (method §5). At η = 1, F_t = 1.
 //! * **Hybrid, `paper` placement**: the corrected dipole is centred on the entry point
 //!   (the origin), so a switched photon adds w_iso times the *exact* ring integral of
 //!   R_da(r; z_ra) to every ring, and w_iso · total to `rd_total`. The ring integrals come

@@ -1,4 +1,4 @@
-//! Prints the golden report of SPEC §8's determinism check: the hash as 16 hex digits on
+//! Prints the golden report of method §8's determinism check: the hash as 16 hex digits on
 //! the first line, then one line per part (see `sss_golden::Report`).
 //!
 //! The std front end for x86_64 and aarch64 Linux and wasm32-wasip1; the Cortex-M4F
