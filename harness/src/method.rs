@@ -320,7 +320,10 @@ mod tests {
     #[test]
     fn placements_parse_and_replace() {
         assert_eq!(parse_placement("nearest"), Ok(Placement::Nearest));
-        assert!(parse_placement("far").unwrap_err().to_string().contains("far"));
+        assert!(parse_placement("far")
+            .unwrap_err()
+            .to_string()
+            .contains("far"));
         assert_eq!(
             Method::HYBRID.with_placement(Placement::Nearest),
             Method::Hybrid(Placement::Nearest)

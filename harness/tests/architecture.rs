@@ -53,7 +53,12 @@ fn sources() -> Vec<Source> {
             let rel: PathBuf = path.strip_prefix(&root).unwrap().to_path_buf();
             let mut module: Vec<String> = rel
                 .components()
-                .map(|c| c.as_os_str().to_string_lossy().trim_end_matches(".rs").to_string())
+                .map(|c| {
+                    c.as_os_str()
+                        .to_string_lossy()
+                        .trim_end_matches(".rs")
+                        .to_string()
+                })
                 .collect();
             let last = module.last().cloned().unwrap_or_default();
             let is_mod_rs = last == "mod";
@@ -154,7 +159,12 @@ fn named_paths(source: &Source) -> Vec<(String, bool)> {
 
 /// The module a path names, resolved against `module` and cut to the longest module that
 /// is a file; `None` for paths outside the crate.
-fn resolve(module: &[String], is_mod_rs: bool, path: &str, files: &BTreeSet<Vec<String>>) -> Option<Vec<String>> {
+fn resolve(
+    module: &[String],
+    is_mod_rs: bool,
+    path: &str,
+    files: &BTreeSet<Vec<String>>,
+) -> Option<Vec<String>> {
     let mut parts: Vec<&str> = path.split("::").filter(|p| !p.is_empty()).collect();
     let mut base: Vec<String> = match parts.first() {
         Some(&"crate") => {

@@ -4,15 +4,13 @@
 mod common;
 
 use indicatif::ProgressBar;
+use sss_harness::experiment::events::ratio_medium;
 use sss_harness::experiment::shadow::shadow_scene;
 use sss_harness::experiment::wedge::wedge_scene;
 use sss_harness::method::Method;
-use sss_harness::parallel::Pool;
-use sss_harness::experiment::events::ratio_medium;
 use sss_harness::output::exr::read_exr;
-use sss_harness::render::{
-    add_pass, render, render_pass, Film, FoldError, RenderSettings, Stop,
-};
+use sss_harness::parallel::Pool;
+use sss_harness::render::{add_pass, render, render_pass, Film, FoldError, RenderSettings, Stop};
 use sss_kernel::hybrid::SourcePlacement;
 
 fn settings(method: Method, spp: u32) -> RenderSettings {
@@ -99,14 +97,7 @@ fn passes_rendered_apart_fold_to_the_same_film_in_any_order() {
 #[test]
 fn passes_added_in_place_give_the_folded_film_and_refuse_a_mismatch() {
     let medium = ratio_medium(100.0, 0.0, 1.0).unwrap();
-    let scene = shadow_scene(
-        medium,
-        (16, 4),
-        settings(Method::MonteCarlo, 20),
-        45.0,
-        5.0,
-    )
-    .unwrap();
+    let scene = shadow_scene(medium, (16, 4), settings(Method::MonteCarlo, 20), 45.0, 5.0).unwrap();
     let bar = ProgressBar::hidden();
     let mut folded = render_pass(&scene, 0, &bar);
     for pass in 1..3 {

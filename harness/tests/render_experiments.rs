@@ -1,12 +1,12 @@
 //! E3 and E4 (method §9) at test size: what the paper reports and what we measure.
 
-use sss_harness::experiment::shadow::{jump_columns, shadow_scene};
-use sss_harness::experiment::wedge::wedge_scene;
 use sss_harness::experiment::events::ratio_medium;
 use sss_harness::experiment::profiles::{agreement, run_methods, MethodRun};
-use sss_harness::render::profile::{jump_at, Profile};
+use sss_harness::experiment::shadow::{jump_columns, shadow_scene};
+use sss_harness::experiment::wedge::wedge_scene;
 use sss_harness::method::{Method, SingleScatter};
 use sss_harness::parallel::Pool;
+use sss_harness::render::profile::{jump_at, Profile};
 use sss_harness::render::RenderSettings;
 use sss_kernel::hybrid::SourcePlacement;
 

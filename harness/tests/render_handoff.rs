@@ -1,9 +1,9 @@
 //! method §7 on a plane: the renderer's probe hand-off has the same expectation as the
 //! kernel's exact `PlanarHandoff`, with a non-uniform irradiance (a shadow edge).
 
+use sss_harness::render::connection::SurfaceIrradiance;
 use sss_harness::render::incidence::IncidenceSampler;
 use sss_harness::render::integrator::ProbeHandoff;
-use sss_harness::render::light::SurfaceIrradiance;
 use sss_harness::render::{Light, Lights, Occluder};
 use sss_kernel::dipole::Dipole;
 use sss_kernel::geometry::HalfSpace;

@@ -5,8 +5,8 @@
 //! bunny) and bad meshes give one-line errors.
 
 use sss_harness::mesh::builtin::box_mesh;
-use sss_harness::render::mesh_geometry::MeshGeometry;
 use sss_harness::parallel::Pool;
+use sss_harness::render::mesh_geometry::MeshGeometry;
 use sss_harness::render::{self, Scene, Stop};
 use sss_harness::scene::parse_scene;
 use sss_kernel::Vec3;

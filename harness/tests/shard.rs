@@ -352,7 +352,9 @@ fn merge_refuses_mismatched_runs() {
         "another version (written by sss 9.9.9",
     );
     let kind = d.join("kind.sssp");
-    forge(&b, &kind, |h| h.kind = sss_harness::shard::Kind::Other("tiles".to_string()));
+    forge(&b, &kind, |h| {
+        h.kind = sss_harness::shard::Kind::Other("tiles".to_string())
+    });
     refused(&merge(&[a.clone(), kind.clone()], &[]), "another kind");
     refused(
         &merge(&[kind], &[]),

@@ -496,7 +496,9 @@ fn merge_refuses_duplicate_overlapping_corrupt_and_truncated_partials() {
         "corrupt payload: pixel 0 holds 9 samples, the shard 8",
     );
     let kind = d.join("kind.sssp");
-    forge(&b, &kind, |h, _| h.kind = sss_harness::shard::Kind::Other("tiles".to_string()));
+    forge(&b, &kind, |h, _| {
+        h.kind = sss_harness::shard::Kind::Other("tiles".to_string())
+    });
     refused(
         &merge(&[kind], &["--out", out]),
         "cannot merge partials of kind \"tiles\"",

@@ -178,4 +178,3 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     }
     Ok(())
 }
-

@@ -10,8 +10,8 @@ use clap::Args;
 
 use super::render::{check_exposure, load_reference, out_format, RenderLabels, RenderOutputs};
 use super::slab::write_outputs;
-use crate::experiment::slab::SlabPlan;
 use super::CliError;
+use crate::experiment::slab::SlabPlan;
 use crate::output::plot;
 use crate::render::Rendered;
 use crate::shard::set::Coverage;
@@ -81,12 +81,10 @@ pub fn run(args: &MergeArgs) -> Result<(), CliError> {
     let render = match &first.kind {
         Kind::Slab => false,
         Kind::Render => true,
-        Kind::Other(other) => {
-            return Err(CliError::Input(format!(
-                "{}: cannot merge partials of kind {other:?}: this sss merges slab and render partials",
-                partials[0].path.display()
-            )))
-        }
+        Kind::Other(other) => return Err(CliError::Input(format!(
+            "{}: cannot merge partials of kind {other:?}: this sss merges slab and render partials",
+            partials[0].path.display()
+        ))),
     };
     let (kind, theirs, foreign) = if render {
         (

@@ -22,15 +22,15 @@ use serde::Serialize;
 
 use super::{check_threads, CliError};
 use crate::method::{placement_parser, Method, Placement, SingleScatter};
-use crate::render::Transport;
-use crate::scene::{shadow_roulette, transport_parser};
 use crate::output::compare::{compare, write_comparison_png, Comparison};
 use crate::output::exr::{read_exr, write_exr};
 use crate::output::image::{auto_exposure, write_png, write_scalar_png, RgbImage};
-use crate::render::film::Component;
 use crate::parallel::Pool;
+use crate::render::film::Component;
+use crate::render::Transport;
 use crate::render::{progress_bar, render, Rendered, Stop, PASS_SPP};
 use crate::scene::load_scene;
+use crate::scene::{shadow_roulette, transport_parser};
 use crate::shard::render::write_partial;
 use crate::shard::ShardSpec;
 
@@ -68,7 +68,7 @@ pub struct RenderArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub max_events: Option<u32>,
     /// Transmittance floor of the shadow rays' Russian roulette, in [0, 1) (default: the
-    /// scene's, else 0.001; 0 = exact connections). Unbiased either way.
+    /// scene's, else 0.1; 0 = exact connections). Unbiased either way.
     #[arg(long, value_name = "FLOOR", allow_negative_numbers = true)]
     pub shadow_roulette: Option<f64>,
     /// Transport of light and paths that meet the medium again: exact (at η = 1: through
@@ -431,8 +431,7 @@ pub fn write_outputs(
         write_scalar_png(&sibling(out, "kud", "png"), w, h, &k, 1.0)?;
         let events: Vec<f64> = film.pixels.iter().map(|p| p.mean_events()).collect();
         let max = events.iter().copied().fold(0.0, f64::max);
-        write_scalar_png(&sibling(out, "events", "png"), w, h, &events, max)
-            ?;
+        write_scalar_png(&sibling(out, "events", "png"), w, h, &events, max)?;
         for (name, which) in [
             ("directional", Component::Directional),
             ("diffuse", Component::Diffuse),
@@ -443,8 +442,7 @@ pub fn write_outputs(
     }
     let comparison = match reference {
         Some(r) => {
-            write_comparison_png(&sibling(out, "compare", "png"), &image, r)
-                ?;
+            write_comparison_png(&sibling(out, "compare", "png"), &image, r)?;
             Some(compare(&image, r)?)
         }
         None => None,

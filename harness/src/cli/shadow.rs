@@ -10,9 +10,7 @@ use super::render::RENDER_METHODS;
 use super::{at_least_one, check_ratio, check_threads, narrow, CliError};
 use crate::experiment::events::ratio_medium;
 use crate::experiment::profiles::{profiles_csv, write_images, MethodReport, ProfilePlan};
-use crate::experiment::shadow::{
-    self, shadow_scene, ShadowPlan, SHADOW_DEFAULT, SHADOW_METHODS,
-};
+use crate::experiment::shadow::{self, shadow_scene, ShadowPlan, SHADOW_DEFAULT, SHADOW_METHODS};
 use crate::method::Method;
 use crate::output::{plot, write_atomic};
 use crate::parallel::Pool;

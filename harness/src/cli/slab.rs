@@ -34,7 +34,11 @@ impl std::str::FromStr for SlabMethods {
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         if s == "all" {
-            return Ok(Self(vec![Method::MonteCarlo, Method::HYBRID, Method::Dipole]));
+            return Ok(Self(vec![
+                Method::MonteCarlo,
+                Method::HYBRID,
+                Method::Dipole,
+            ]));
         }
         let method: Method = s.parse().map_err(|e: UnknownName| e.to_string())?;
         if slab::accepts(method) {
@@ -229,14 +233,8 @@ pub fn run(args: &SlabArgs) -> Result<(), CliError> {
     let plan = args.plan()?;
     if let Some((shard, path)) = args.shard_plan()? {
         let pool = Pool::new(args.threads)?;
-        let (header, trailer) = write_partial(
-            &plan.config,
-            &plan.methods,
-            shard,
-            &path,
-            &pool,
-            args.quiet,
-        )?;
+        let (header, trailer) =
+            write_partial(&plan.config, &plan.methods, shard, &path, &pool, args.quiet)?;
         println!(
             "wrote {}: shard {} of run {}, chunks {}..{} of {}, {} of {} photons, {:.2} s",
             path.display(),

@@ -47,7 +47,9 @@ pub fn run(args: &WedgeArgs) -> Result<(), CliError> {
     let pool = Pool::new(c.threads)?;
     let done = wedge::run(&plan, &pool, c.quiet)?;
     let report = &done.report;
-    emit(c, &report.methods, "thickness", report, || report.table(&plan))?;
+    emit(c, &report.methods, "thickness", report, || {
+        report.table(&plan)
+    })?;
     if let Some(path) = &c.plot {
         let (profiles, events) = report.figures(&plan);
         plot::save(path, &profiles)?;

@@ -513,14 +513,8 @@ fn scaling_group(plan: &BenchPlan, quiet: bool) -> Result<Vec<Scaling>, Experime
     for (k, &threads) in counts.iter().enumerate() {
         note(quiet, &format!("scaling slab on {threads} thread(s)"));
         let pool = Pool::new(Some(threads))?;
-        let (result, c) = with_cpu(|| {
-            run_slab(
-                &config,
-                Method::MonteCarlo,
-                &pool,
-                &ProgressBar::hidden(),
-            )
-        });
+        let (result, c) =
+            with_cpu(|| run_slab(&config, Method::MonteCarlo, &pool, &ProgressBar::hidden()));
         results.push(result);
         cpu[k] = c;
     }

@@ -192,8 +192,7 @@ pub fn run(
             &dir.join(&name),
             &RgbImage::new(res, res, ref_image.clone()),
             1.0,
-        )
-?;
+        )?;
         out.push(E5Method {
             variant: variant.to_string(),
             method: "mc-reference".to_string(),
@@ -231,4 +230,3 @@ pub fn run(
     }
     Ok((out, curves))
 }
-

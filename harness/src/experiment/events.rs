@@ -13,8 +13,8 @@ use std::time::Instant;
 use std::fmt::Write as _;
 
 use indicatif::ProgressBar;
-use plotters::prelude::RGBColor;
 use plotters::chart::SeriesLabelPosition;
+use plotters::prelude::RGBColor;
 use serde::{Serialize, Serializer};
 use sss_kernel::geometry::HalfSpace;
 use sss_kernel::rng::stream;
@@ -357,4 +357,3 @@ pub fn figure(rows: &[EventsRow]) -> Figure {
         legend: SeriesLabelPosition::UpperLeft,
     }
 }
-

@@ -497,4 +497,3 @@ pub fn config(plan: &ProfilePlan, parameters: Vec<(String, f64)>) -> ReportConfi
         parameters,
     }
 }
-

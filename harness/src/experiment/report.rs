@@ -114,10 +114,7 @@ const RATIO: f64 = 100.0;
 /// The default event bound of the experiments' command lines.
 const MAX_EVENTS: u32 = 100_000;
 
-fn profile_plan(
-    sizes: &Sizes,
-    methods: &[Method],
-) -> Result<ProfilePlan, ExperimentError> {
+fn profile_plan(sizes: &Sizes, methods: &[Method]) -> Result<ProfilePlan, ExperimentError> {
     Ok(ProfilePlan {
         ratio: RATIO,
         g: 0.0,
@@ -191,7 +188,12 @@ pub fn run(dir: &Path, size: Size, pool: &Pool) -> Result<FiguresRun, Experiment
         profiles_csv("x", &done.report.methods).as_bytes(),
     )?;
     plot::save(&dir.join("e3-shadow.png"), &done.report.figure(&plan))?;
-    write_images(&dir.join("e3-shadow-images"), "shadow", &done.scene, &done.runs)?;
+    write_images(
+        &dir.join("e3-shadow-images"),
+        "shadow",
+        &done.scene,
+        &done.runs,
+    )?;
     times.push(("E3", t.elapsed().as_secs_f64()));
 
     // E4.
@@ -211,7 +213,12 @@ pub fn run(dir: &Path, size: Size, pool: &Pool) -> Result<FiguresRun, Experiment
     let plot_path = dir.join("e4-wedge.png");
     plot::save(&plot_path, &profiles)?;
     plot::save(&wedge::events_path(&plot_path), &events_figure)?;
-    write_images(&dir.join("e4-wedge-images"), "wedge", &done.scene, &done.runs)?;
+    write_images(
+        &dir.join("e4-wedge-images"),
+        "wedge",
+        &done.scene,
+        &done.runs,
+    )?;
     times.push(("E4", t.elapsed().as_secs_f64()));
 
     // E5.
@@ -239,9 +246,8 @@ pub fn run(dir: &Path, size: Size, pool: &Pool) -> Result<FiguresRun, Experiment
         e5: &e5,
         convergence: &curves,
     };
-    let json = serde_json::to_string_pretty(&summary).map_err(|e| {
-        crate::output::OutputError::Write(format!("cannot encode JSON: {e}"))
-    })?;
+    let json = serde_json::to_string_pretty(&summary)
+        .map_err(|e| crate::output::OutputError::Write(format!("cannot encode JSON: {e}")))?;
     write_atomic(&dir.join("e5-bunny.json"), json.as_bytes())?;
     let report = dir.join("report.md");
     write_atomic(

@@ -262,4 +262,3 @@ pub fn jump_columns(p: &Profile) -> usize {
     let dx = (p.x[1] - p.x[0]).abs();
     ((JUMP_SPAN / dx).round() as usize).max(3)
 }
-

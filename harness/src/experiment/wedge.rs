@@ -246,11 +246,7 @@ pub struct WedgeReport {
 }
 
 /// The ratio of the means of `a` and `b` over `range` of the columns, with its error.
-fn end_ratio(
-    a: &Profile,
-    b: &Profile,
-    range: std::ops::Range<usize>,
-) -> (f64, f64) {
+fn end_ratio(a: &Profile, b: &Profile, range: std::ops::Range<usize>) -> (f64, f64) {
     let n = range.len().max(1) as f64;
     let ma = a.value[range.clone()].iter().sum::<f64>() / n;
     let mb = b.value[range.clone()].iter().sum::<f64>() / n;

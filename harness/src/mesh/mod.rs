@@ -609,7 +609,7 @@ impl Mesh {
     }
 }
 
-// Small f64 vector helpers (glam's DVec3 is avoided to keep the workspace's glam features).
+// Small f64 vector helpers (plain [f64; 3]: the mesh code needs no more of a vector type).
 pub(crate) type D3 = [f64; 3];
 
 pub(crate) fn dvec(p: Vec3) -> D3 {

@@ -22,8 +22,8 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::OutputError;
 use super::image::{auto_exposure, luminance, srgb8, tone_map, write_png_bytes, RgbImage};
+use super::OutputError;
 
 /// The fraction of the reference's 99th-percentile luminance above which a pixel is lit.
 pub const LIT_FRACTION: f64 = 0.01;

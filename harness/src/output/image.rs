@@ -93,10 +93,12 @@ pub fn write_png_bytes(
     height: u32,
     bytes: Vec<u8>,
 ) -> Result<(), OutputError> {
-    let buffer = ::image::RgbImage::from_raw(width, height, bytes)
-        .ok_or_else(|| {
-            OutputError::Invalid(format!("cannot write {}: wrong buffer size", path.display()))
-        })?;
+    let buffer = ::image::RgbImage::from_raw(width, height, bytes).ok_or_else(|| {
+        OutputError::Invalid(format!(
+            "cannot write {}: wrong buffer size",
+            path.display()
+        ))
+    })?;
     let mut png = std::io::Cursor::new(Vec::new());
     buffer
         .write_to(&mut png, ::image::ImageFormat::Png)

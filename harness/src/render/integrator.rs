@@ -43,10 +43,11 @@ use sss_kernel::walk::{
 };
 use sss_kernel::{Medium, Rng, Vec3};
 
+use super::connection::StraightConnection;
 use super::film::{stream_index, SampleValue};
 use super::geometry::Geometry;
 use super::incidence::IncidenceSampler;
-use super::light::{Lights, StraightConnection};
+use super::light::Lights;
 use super::scene::Scene;
 use crate::method::{Method, SingleScatter};
 

@@ -5,7 +5,8 @@
 //! light (irradiance E [W/m²] on a surface perpendicular to it, per channel). Occluders
 //! are opaque, infinitely thin shapes that block light rays only (camera rays pass
 //! through them): a parallelogram, a half-plane (the long shade of Fig. 7) and a grid of
-//! bars (the grid-shaped shade of Fig. 4).
+//! bars (the grid-shaped shade of Fig. 4). The kernel-facing connection is in
+//! [`super::connection`], its shadow-ray roulette in [`super::roulette`].
 //!
 //! ## The straight-line connection (shared by pure MC, hybrid and Jensen)
 //! From a point p inside the medium toward a light in direction ω (unit; for a point
@@ -32,7 +33,7 @@
 //! irradiance of a collimated beam, which needs no η² factor where it enters (the
 //! integrator divides the radiance leaving toward the camera by η²).
 //!
-//! With several lights, [`StraightConnection`] picks one uniformly per event (one ξ,
+//! With several lights, [`StraightConnection`](super::connection::StraightConnection) picks one uniformly per event (one ξ,
 //! weight N; no ξ is drawn for a single light), while the irradiance at a surface point
 //! ([`Lights::irradiance`], the dipole's E(x_i)) and the gloss sum over all lights.
 //!
@@ -47,31 +48,15 @@
 //! medium blocks it, as the straight-line model of Jensen et al. has it. On a convex
 //! medium the two agree (a ray that leaves it never meets it again).
 //!
-//! ## Shadow-ray roulette (unbiased)
-//! Deep inside a thick medium almost every connection is attenuated to nothing, yet each
-//! costs two rays: the exit ray (step 1) and the visibility ray (step 2). With a
-//! transmittance floor T_f > 0 ([`ShadowRoulette`]), the connection plays Russian roulette
-//! on both, which leaves its expectation unchanged:
-//!
-//! * at η = 1 the exit ray is first cast only to the cut-off length s_f = ln(1/T_f)/σt;
-//!   if it finds no exit there, e^(−σt s) < T_f and the connection survives with
-//!   probability [`ShadowRoulette::SURVIVAL`] (one ξ), weighted by its inverse, and casts
-//!   the full ray. (At η ≠ 1 the attenuated length s' can be shorter than s, so s gives no
-//!   bound and the full ray is always cast.)
-//! * once the exit is known, an attenuation T = F_t e^(−σt s') below T_f survives with
-//!   probability T/T_f (one ξ) before the visibility ray is cast, weighted by T_f/T.
-//!
-//! A surviving connection's weighted value is at most E·T_f/[`ShadowRoulette::SURVIVAL`]
-//! (E its unattenuated emission), so the variance it adds is bounded and small. T_f = 0
-//! turns the roulette off and draws no ξ.
 
 use sss_kernel::fresnel::{fresnel_reflectance, fresnel_transmittance, reflect, refract};
 use sss_kernel::geometry::SurfacePoint;
 use sss_kernel::rng::unit_f32;
-use sss_kernel::walk::{Connection, Irradiance, LightSample};
+use sss_kernel::walk::LightSample;
 use sss_kernel::{Medium, Rng, Vec3};
 
 use super::geometry::Geometry;
+use super::roulette::{ShadowRays, ShadowRoulette};
 
 /// How far a directional light's shadow rays are tested (scene units): "infinitely far".
 pub const DIRECTIONAL_REACH: f32 = 1e7;
@@ -525,166 +510,6 @@ impl Lights {
         } else {
             None
         }
-    }
-}
-
-/// Russian roulette on the straight connection's rays (module docs, "Shadow-ray
-/// roulette"): the transmittance floor T_f.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ShadowRoulette {
-    /// T_f in [0, 1): attenuations below it play roulette; 0 turns it off.
-    pub floor: f32,
-}
-
-impl ShadowRoulette {
-    /// Exact connections: no roulette, no ξ drawn.
-    pub const OFF: Self = Self { floor: 0.0 };
-
-    /// The default floor, 0.1 (cut-off length ln 10/σt ≈ 2.3 mean free paths). Chosen by
-    /// efficiency (BENCHMARKS.md, "Shadow-ray roulette floor"): against 10⁻³, on the thick
-    /// bunny anchor the relative RMSE per sample rises by 1.5 % and the instructions per
-    /// sample fall by 32 % (pure MC); on the thin bunny 0.9 % and 11 %.
-    pub const DEFAULT_FLOOR: f32 = 0.1;
-
-    /// The probability that a connection with no exit within the cut-off survives.
-    pub const SURVIVAL: f32 = 0.1;
-
-    /// The roulette with floor `floor`; `None` unless 0 ≤ floor < 1.
-    #[must_use]
-    pub fn new(floor: f32) -> Option<Self> {
-        (0.0..1.0).contains(&floor).then_some(Self { floor })
-    }
-
-    /// The exit ray's cut-off length ln(1/T_f)/σt in `medium` (module docs), or +∞ when
-    /// the roulette is off, η ≠ 1 (no bound from the straight length) or the length is
-    /// not finite.
-    #[must_use]
-    pub fn cutoff(&self, medium: &Medium) -> f32 {
-        if !(self.floor > 0.0) || medium.eta() != 1.0 {
-            return f32::INFINITY;
-        }
-        let s = -libm::logf(self.floor) / medium.sigma_t();
-        if s.is_finite() && s > 0.0 {
-            s
-        } else {
-            f32::INFINITY
-        }
-    }
-}
-
-impl ShadowRoulette {
-    /// The shadow rays of connections in `medium`: this floor, its cut-off length there
-    /// (once per walk, not per connection) and `through` as in [`Lights::transmission`].
-    #[must_use]
-    pub fn rays(&self, medium: &Medium, through: Option<f32>) -> ShadowRays {
-        ShadowRays {
-            floor: self.floor,
-            cutoff: self.cutoff(medium),
-            through,
-        }
-    }
-}
-
-/// A light connection's shadow rays in one channel's medium: the roulette's floor and
-/// cut-off length ([`ShadowRoulette::rays`]) and how light that crosses the medium again
-/// is treated.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ShadowRays {
-    /// T_f ([`ShadowRoulette::floor`]).
-    pub floor: f32,
-    /// [`ShadowRoulette::cutoff`] in the medium.
-    pub cutoff: f32,
-    /// `Some(σt)`: attenuated through the medium; `None`: blocked.
-    pub through: Option<f32>,
-}
-
-impl ShadowRays {
-    /// Exact connections (no roulette) through a medium that blocks light.
-    pub const EXACT: Self = Self {
-        floor: 0.0,
-        cutoff: f32::INFINITY,
-        through: None,
-    };
-}
-
-impl Default for ShadowRoulette {
-    fn default() -> Self {
-        Self {
-            floor: Self::DEFAULT_FLOOR,
-        }
-    }
-}
-
-/// The kernel's [`Connection`] over [`Lights::connect`], for one channel's medium.
-pub struct StraightConnection<'a, G: ?Sized> {
-    /// The medium's surface.
-    pub geometry: &'a G,
-    /// The lights and occluders.
-    pub lights: &'a Lights,
-    /// This channel's medium.
-    pub medium: &'a Medium,
-    /// The RGB channel (0, 1, 2).
-    pub channel: usize,
-    /// This channel's shadow rays ([`ShadowRoulette::rays`]).
-    pub rays: ShadowRays,
-}
-
-impl<G: Geometry + ?Sized> Connection for StraightConnection<'_, G> {
-    fn sample_light<R: Rng + ?Sized>(&mut self, point: Vec3, rng: &mut R) -> Option<LightSample> {
-        let n = self.lights.lights.len();
-        match n {
-            0 => None,
-            1 => self.lights.connect(
-                self.geometry,
-                self.medium,
-                &self.lights.lights[0],
-                point,
-                self.channel,
-                &self.rays,
-                rng,
-            ),
-            _ => {
-                let k = ((unit_f32(rng) * n as f32) as usize).min(n - 1);
-                let mut sample = self.lights.connect(
-                    self.geometry,
-                    self.medium,
-                    &self.lights.lights[k],
-                    point,
-                    self.channel,
-                    &self.rays,
-                    rng,
-                )?;
-                sample.value *= n as f32;
-                Some(sample)
-            }
-        }
-    }
-}
-
-/// The kernel's [`Irradiance`] over [`Lights::irradiance`], for one channel.
-pub struct SurfaceIrradiance<'a, G: ?Sized> {
-    /// The medium's surface.
-    pub geometry: &'a G,
-    /// The lights and occluders.
-    pub lights: &'a Lights,
-    /// η of this channel's medium.
-    pub eta: f32,
-    /// The RGB channel.
-    pub channel: usize,
-    /// As in [`Lights::transmission`].
-    pub through: Option<f32>,
-}
-
-impl<G: Geometry + ?Sized> Irradiance for SurfaceIrradiance<'_, G> {
-    fn irradiance(&mut self, point: Vec3, normal: Vec3) -> f32 {
-        self.lights.irradiance(
-            self.geometry,
-            self.eta,
-            point,
-            normal,
-            self.channel,
-            self.through,
-        )
     }
 }
 

@@ -3,8 +3,9 @@
 //!
 //! * [`geometry`]: the [`Geometry`] trait (the kernel's `Surface` plus camera-ray, probe
 //!   and self-shadow queries), its analytic implementations, and [`SceneSurface`];
-//! * [`camera`], [`light`], [`material`]: cameras, lights and occluders with the shared
-//!   straight-line light connection, media per RGB channel and Jensen's presets;
+//! * [`camera`], [`light`], [`connection`], [`roulette`], [`material`]: cameras, lights
+//!   and occluders, the shared straight-line light connection and its shadow-ray
+//!   roulette, media per RGB channel and Jensen's presets;
 //! * [`incidence`]: the incidence-point sampler of method §7;
 //! * [`integrator`]: the per-sample estimators;
 //! * [`film`]: exact per-pixel sums, passes, streams ([`film`] states the determinism
@@ -22,6 +23,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod camera;
+pub mod connection;
 pub mod film;
 pub mod geometry;
 pub mod incidence;
@@ -31,12 +33,15 @@ pub mod material;
 pub mod mesh_geometry;
 pub mod passes;
 pub mod profile;
+pub mod roulette;
 pub mod scene;
 
 pub use camera::{Camera, Projection};
+pub use connection::{StraightConnection, SurfaceIrradiance};
 pub use film::{Film, FoldError, PASS_SPP};
 pub use geometry::{Geometry, SceneSurface};
-pub use light::{Gloss, Light, Lights, Occluder, ShadowRays, ShadowRoulette};
+pub use light::{Gloss, Light, Lights, Occluder};
 pub use material::Material;
 pub use passes::{add_pass, progress_bar, render, render_pass, Rendered, Stop};
+pub use roulette::{ShadowRays, ShadowRoulette};
 pub use scene::{RenderSettings, Scene, Transport};

@@ -5,8 +5,9 @@ use crate::method::{Method, Placement};
 
 use super::camera::Camera;
 use super::geometry::SceneSurface;
-use super::light::{Lights, ShadowRays, ShadowRoulette};
+use super::light::Lights;
 use super::material::Material;
+use super::roulette::{ShadowRays, ShadowRoulette};
 
 /// How to render.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -130,4 +131,3 @@ impl Scene {
             && self.material.media.iter().all(|m| m.eta() == 1.0)
     }
 }
-

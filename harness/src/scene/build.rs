@@ -7,10 +7,12 @@
 use sss_kernel::geometry::{HalfSpace, Slab, Wedge};
 use sss_kernel::{Medium, Vec3};
 
-use super::file::{CameraFile, LightFile, MaterialFile, OccluderFile, RenderFile, Rgb, SceneFile, SurfaceFile};
+use super::file::{
+    CameraFile, LightFile, MaterialFile, OccluderFile, RenderFile, Rgb, SceneFile, SurfaceFile,
+};
 use super::{shadow_roulette, MAX_RESOLUTION};
-use crate::method::{Method, Placement, SingleScatter};
 use crate::mesh::{builtin, Mesh};
+use crate::method::{Method, Placement, SingleScatter};
 use crate::render::geometry::SceneSurface;
 use crate::render::material::{preset, preset_names, PRESET_ETA};
 use crate::render::mesh_geometry::MeshGeometry;
@@ -482,4 +484,3 @@ fn settings(name: &str, r: &RenderFile) -> Result<RenderSettings, String> {
         transport,
     })
 }
-

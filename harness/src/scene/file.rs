@@ -161,4 +161,3 @@ pub(super) struct RenderFile {
     pub(super) shadow_roulette: Option<f64>,
     pub(super) transport: Option<Transport>,
 }
-

@@ -57,11 +57,10 @@ use super::format::{
     Units,
 };
 use super::{Kind, ShardError, ShardSpec};
-use crate::render::film::{pass_count, Film, PixelSums};
 use crate::method::{deserialize_placement, serialize_placement, Method, Placement};
 use crate::parallel::Pool;
+use crate::render::film::{pass_count, Film, PixelSums};
 use crate::render::{add_pass, progress_bar, Scene, SceneSurface, PASS_SPP};
-
 
 /// The payload's one section.
 pub const SECTION: &str = "film";

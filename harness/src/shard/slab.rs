@@ -22,13 +22,10 @@ use super::format::{
     tool, units_in, Chunks, Header, Partial, PartialWriter, PayloadShape, Trailer, Units,
 };
 use super::{fnv1a64, Kind, ShardError, ShardSpec};
+use crate::experiment::slab::{RadialTally, Rings, SlabConfig, SlabResult, SlabRun};
 use crate::ledger::LedgerTotals;
 use crate::method::Method;
-use crate::experiment::slab::{
-    RadialTally, Rings, SlabConfig, SlabResult, SlabRun,
-};
 use crate::parallel::{chunk_count, chunk_range, progress_bar, InOrderFold, Pool, CHUNK_PHOTONS};
-
 
 /// A method as the partial names it: `mc`, `hybrid:paper`, `hybrid:nearest`, `dipole`.
 #[must_use]
@@ -104,9 +101,7 @@ pub fn run_description(config: &SlabConfig, methods: &[Method]) -> serde_json::V
 ///
 /// # Errors
 /// One line naming what does not parse.
-pub fn run_from_description(
-    run: &serde_json::Value,
-) -> Result<(SlabConfig, Vec<Method>), String> {
+pub fn run_from_description(run: &serde_json::Value) -> Result<(SlabConfig, Vec<Method>), String> {
     let text: SlabRunText = serde_json::from_value(run.clone())
         .map_err(|e| format!("bad slab run description: {e}"))?;
     let f32_of = |name: &str, s: &str| {

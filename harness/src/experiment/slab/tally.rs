@@ -202,4 +202,3 @@ pub(super) fn sample_nearest(
     }
     hits
 }
-
