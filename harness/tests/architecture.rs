@@ -26,8 +26,8 @@ fn floor(room: &str) -> Option<u32> {
 }
 
 /// Imports between rooms of one floor that the picture allows: a shard kind reads its
-/// experiment's tally.
-const SIDEWAYS: [(&str, &str); 1] = [("shard", "experiment")];
+/// experiment's tally, and the ledger merges like every chunk tally.
+const SIDEWAYS: [(&str, &str); 2] = [("shard", "experiment"), ("ledger", "parallel")];
 
 struct Source {
     /// The module path: `["experiment", "slab"]` for `experiment/slab/mod.rs`.
