@@ -1,5 +1,5 @@
 //! The energy ledger of many photons: the kernel's per-photon
-//! [`Ledger`](sss_kernel::walk::Ledger) summed in f64. The one ledger type of the harness:
+//! [`sss_kernel::walk::Ledger`] summed in f64. The one ledger type of the harness:
 //! E1 tallies it, partial files store it, the JSON prints it (with its imbalance).
 
 use serde::ser::SerializeStruct;

@@ -10,7 +10,7 @@
 //! * [`wedge`]: E4, transmission through a wedge (Fig. 5c, 6b);
 //! * [`bunny`]: E5, the bunny thick and thin, at equal samples and to equal error;
 //! * [`report`]: every experiment at one size with plots, images and `report.md`;
-//! * [`bench`]: the speed workloads of `sss bench`;
+//! * [`bench`](mod@bench): the speed workloads of `sss bench`;
 //! * [`chandrasekhar`]: the exact half-space reflectance the Monte Carlo checks use.
 
 pub mod bench;

@@ -1,6 +1,6 @@
-//! Plots like the paper's: Fig. 5a (R(r) on a log scale against r, [`slab_figure`]) and
-//! Fig. 6a (events per photon against σs/σa, log-log, [`events_figure`]), as PNG or SVG
-//! by the file's extension.
+//! Plots like the paper's: a [`Figure`] of [`Series`] (dots, lines or both) on linear or
+//! log axes, saved as PNG or SVG by the file's extension. The experiments build their
+//! figures (Fig. 5a, 6a, …) from these.
 //!
 //! Text is drawn with DejaVu Sans from the `dejavu` crate, registered with plotters'
 //! `ab_glyph` renderer at first use: no system font is needed, so `--plot` works on a

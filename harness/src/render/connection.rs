@@ -21,7 +21,7 @@ pub struct StraightConnection<'a, G: ?Sized> {
     pub medium: &'a Medium,
     /// The RGB channel (0, 1, 2).
     pub channel: usize,
-    /// This channel's shadow rays ([`ShadowRoulette::rays`]).
+    /// This channel's shadow rays ([`ShadowRoulette::rays`](super::roulette::ShadowRoulette::rays)).
     pub rays: ShadowRays,
 }
 

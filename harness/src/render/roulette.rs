@@ -65,7 +65,7 @@ impl ShadowRoulette {
 
 impl ShadowRoulette {
     /// The shadow rays of connections in `medium`: this floor, its cut-off length there
-    /// (once per walk, not per connection) and `through` as in [`Lights::transmission`].
+    /// (once per walk, not per connection) and `through` as in [`Lights::transmission`](super::light::Lights::transmission).
     #[must_use]
     pub fn rays(&self, medium: &Medium, through: Option<f32>) -> ShadowRays {
         ShadowRays {
