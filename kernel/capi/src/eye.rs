@@ -1,0 +1,320 @@
+//! The eye walk: next-event estimation through the host's light connection and, for the
+//! hybrid, the uniform-diffuse hand-off (method §6–7).
+
+use core::cell::Cell;
+use core::ffi::c_void;
+
+use rand_core::Rng;
+use sss_kernel::dipole::Dipole;
+use sss_kernel::hybrid::{IsotropicSource, SourcePlacement};
+use sss_kernel::walk::{
+    eye_walk, Connection, EyeSummary, Handoff, Irradiance, LightSample, Method, PlanarHandoff,
+};
+use sss_kernel::Vec3;
+
+use crate::medium::SssMedium;
+use crate::ptr;
+use crate::status::{SssStatus, SSS_ERR_DOMAIN, SSS_ERR_NULL, SSS_ERR_SIZE, SSS_OK};
+use crate::stream::{SharedStream, SssStream};
+use crate::surface::{fault, SssSurface};
+use crate::types::SssVec3;
+use crate::walk::{
+    read_inputs, walk_status, SssPathStart, SssTally, SssWalkConfig, SssWalkSummary, WalkInputs,
+};
+
+/// Light arriving at a point inside the medium, sampled for next-event estimation.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SssLightSample {
+    /// The unit propagation direction of the light at the point.
+    pub direction: SssVec3,
+    /// The incident radiance along `direction` divided by the sampling pdf (emission, the
+    /// boundary's F_t, the attenuation inside the medium), finite and ≥ 0.
+    pub value: f32,
+}
+
+/// Samples the light arriving at `point` inside the medium (next-event estimation):
+/// returns 1 and writes the sample to `*out`, or 0 if no light arrives (shadowed, none).
+/// It may draw from `*stream`, the walk's own stream (`sss_unit_f32` and the like), and
+/// the walk continues from where it left the stream.
+pub type SssSampleLightFn = Option<
+    unsafe extern "C" fn(
+        user: *mut c_void,
+        point: SssVec3,
+        stream: *mut SssStream,
+        out: *mut SssLightSample,
+    ) -> i32,
+>;
+
+/// E(x_i)·F_t at the surface point `point` with outward unit `normal`: the flux per unit
+/// area that crosses the surface into the medium there (finite, ≥ 0).
+pub type SssIrradianceFn =
+    Option<unsafe extern "C" fn(user: *mut c_void, point: SssVec3, normal: SssVec3) -> f32>;
+
+/// [`SssEyeCallbacks::handoff`]: no hand-off; a hybrid switch contributes nothing to
+/// `diffuse` (what pure Monte Carlo needs, which never switches).
+pub const SSS_HANDOFF_NONE: u32 = 0;
+/// [`SssEyeCallbacks::handoff`]: the kernel's planar hand-off (`walk::PlanarHandoff`): the
+/// incidence point sampled exactly from the source's corrected dipole on the plane through
+/// its centre, lit by the `irradiance` callback.
+pub const SSS_HANDOFF_PLANAR: u32 = 1;
+
+/// The host side of an eye walk: the light connection and the hybrid hand-off.
+///
+/// `size` must be `sizeof(SssEyeCallbacks)` as the caller's header declares it. The table
+/// grows only at its end, and only in a new minor ABI version: a hand-off of another kind
+/// (the host's own, or another of the kernel's) will be a new `handoff` value with its
+/// callbacks after `irradiance`, and this library version's `size` stays accepted by every
+/// later one; a `size` this library does not know is `SSS_ERR_SIZE`, so a table from a
+/// newer header is refused rather than half-read.
+///
+/// `sample_light` may be NULL (no next-event estimation: `directional` stays 0);
+/// `irradiance` is required by `SSS_HANDOFF_PLANAR`. Answers are checked: a return code
+/// other than 0 or 1, a sample whose direction is not unit or whose value is NaN, infinite
+/// or negative, or an output left unwritten, is a callback fault and means no light; an
+/// irradiance that is NaN, infinite or negative is a fault and means 0.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct SssEyeCallbacks {
+    /// `sizeof(SssEyeCallbacks)`.
+    pub size: u32,
+    /// `SSS_HANDOFF_NONE` or `SSS_HANDOFF_PLANAR`.
+    pub handoff: u32,
+    /// Passed to every callback as is.
+    pub user: *mut c_void,
+    /// The light connection (NULL: none).
+    pub sample_light: SssSampleLightFn,
+    /// The irradiance of the planar hand-off.
+    pub irradiance: SssIrradianceFn,
+}
+
+/// What an eye walk found (the kernel's `EyeSummary`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SssEyeSummary {
+    /// The walk's events, outcome, ledger and callback faults.
+    pub walk: SssWalkSummary,
+    /// Radiance from next-event estimation, inside the medium times the start weight (the
+    /// radiance that leaves is `directional / η²`).
+    pub directional: f64,
+    /// The uniform-diffuse part L_ud from the hand-off, already radiance outside.
+    pub diffuse: f64,
+}
+
+/// The host's light connection, drawing from the walk's own stream.
+struct CConnection<'a> {
+    user: *mut c_void,
+    sample_light: SssSampleLightFn,
+    stream: *mut SssStream,
+    faults: &'a Cell<u32>,
+}
+
+impl Connection for CConnection<'_> {
+    fn sample_light<R: Rng + ?Sized>(&mut self, point: Vec3, _rng: &mut R) -> Option<LightSample> {
+        // `_rng` is the walk's `SharedStream` over `self.stream`: the callback draws from
+        // the same state through the pointer.
+        let f = self.sample_light?;
+        let mut out = SssLightSample {
+            direction: SssVec3::nan(),
+            value: f32::NAN,
+        };
+        // SAFETY: `f` is a function of this signature (the contract of `sss_eye_walk`);
+        // `out` is a live local; `stream` is the caller's stream, valid for the walk, with
+        // no reference to it alive (`SharedStream` copies its state in and out per draw).
+        let code = unsafe { f(self.user, point.into(), self.stream, &mut out) };
+        match code {
+            0 => None,
+            1 if out.direction.is_unit() && out.value.is_finite() && out.value >= 0.0 => {
+                Some(LightSample {
+                    direction: out.direction.into(),
+                    value: out.value,
+                })
+            }
+            _ => {
+                fault(self.faults);
+                None
+            }
+        }
+    }
+}
+
+/// The host's irradiance for the planar hand-off.
+#[derive(Clone, Copy)]
+struct CIrradiance<'a> {
+    user: *mut c_void,
+    irradiance: unsafe extern "C" fn(*mut c_void, SssVec3, SssVec3) -> f32,
+    faults: &'a Cell<u32>,
+}
+
+impl Irradiance for CIrradiance<'_> {
+    fn irradiance(&mut self, point: Vec3, normal: Vec3) -> f32 {
+        // SAFETY: `irradiance` is a function of this signature (`sss_eye_walk`'s contract).
+        let e = unsafe { (self.irradiance)(self.user, point.into(), normal.into()) };
+        if e.is_finite() && e >= 0.0 {
+            e
+        } else {
+            fault(self.faults);
+            0.0
+        }
+    }
+}
+
+/// The hand-off of one eye walk (one type, so that the walk is instantiated once).
+enum CHandoff<'a> {
+    None,
+    Planar(PlanarHandoff<'a, CIrradiance<'a>>),
+}
+
+impl Handoff for CHandoff<'_> {
+    fn uniform_diffuse<R: Rng + ?Sized>(&mut self, source: &IsotropicSource, rng: &mut R) -> f32 {
+        match self {
+            // What the kernel's `()` hand-off does: nothing, no draw.
+            Self::None => 0.0,
+            Self::Planar(h) => h.uniform_diffuse(source, rng),
+        }
+    }
+}
+
+/// Traces one eye path that entered the medium as `*start` says (the refracted camera
+/// ray, its weight carrying F_t), with next-event estimation through `eye->sample_light`
+/// at every scattering event and, on a hybrid switch, the hand-off `eye->handoff`;
+/// reports to `*tally` (NULL: nothing) and draws from `*stream` (which the light callback
+/// receives, and which is left where the walk stopped drawing); the summary goes to `*out`.
+///
+/// The same walk, bit for bit, as `sss_kernel::walk::eye_walk` with the same inputs and
+/// callback answers. Arguments are checked first, as for `sss_photon_walk`; returns
+/// `SSS_OK`, or `SSS_ERR_CALLBACK` (summary written) if a callback answered outside its
+/// contract.
+///
+/// # Safety
+/// Each pointer is NULL or points to a valid object of its type (`stream` and `out`
+/// writable); the callbacks of `*surface`, `*eye` and `*tally` are NULL or functions of
+/// their declared types, which return normally.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)] // medium, surface, config, start, three tables, output
+pub unsafe extern "C" fn sss_eye_walk(
+    medium: *const SssMedium,
+    surface: *const SssSurface,
+    config: *const SssWalkConfig,
+    start: *const SssPathStart,
+    eye: *const SssEyeCallbacks,
+    tally: *const SssTally,
+    stream: *mut SssStream,
+    out: *mut SssEyeSummary,
+) -> SssStatus {
+    if !ptr::usable(out) {
+        return SSS_ERR_NULL;
+    }
+    // SAFETY: this function's contract, passed on.
+    let inputs = match unsafe { read_inputs(medium, surface, config, start, tally, stream) } {
+        Ok(inputs) => inputs,
+        Err(status) => return status,
+    };
+    // SAFETY: `eye` is NULL or readable (contract).
+    let Some(callbacks) = (unsafe { ptr::read(eye) }) else {
+        return SSS_ERR_NULL;
+    };
+    if callbacks.size as usize != core::mem::size_of::<SssEyeCallbacks>() {
+        return SSS_ERR_SIZE;
+    }
+    let planar = match callbacks.handoff {
+        SSS_HANDOFF_NONE => None,
+        SSS_HANDOFF_PLANAR => match callbacks.irradiance {
+            Some(f) => Some(f),
+            None => return SSS_ERR_NULL,
+        },
+        _ => return SSS_ERR_DOMAIN,
+    };
+    let WalkInputs {
+        medium,
+        surface,
+        config,
+        start,
+        mut tally,
+        stream: _,
+    } = inputs;
+    let faults = Cell::new(0);
+    let hybrid = matches!(config.method, Method::Hybrid(_));
+    let nearest = config.method == Method::Hybrid(SourcePlacement::Nearest);
+    let surface = match surface.build(hybrid, nearest, &faults) {
+        Ok(s) => s,
+        Err(status) => return status,
+    };
+    let dipole = Dipole::new(&medium);
+    let mut handoff = match planar {
+        None => CHandoff::None,
+        Some(irradiance) => CHandoff::Planar(PlanarHandoff {
+            dipole: &dipole,
+            irradiance: CIrradiance {
+                user: callbacks.user,
+                irradiance,
+                faults: &faults,
+            },
+        }),
+    };
+    // SAFETY: `stream` was read by `read_inputs`, so it is non-null and aligned; readable
+    // and writable for the call (contract); this function holds no reference to it.
+    let mut shared = unsafe { SharedStream::new(stream) };
+    let mut connection = CConnection {
+        user: callbacks.user,
+        sample_light: callbacks.sample_light,
+        stream: shared.as_ptr(),
+        faults: &faults,
+    };
+    let summary: EyeSummary = eye_walk(
+        &medium,
+        &surface,
+        &config,
+        &start,
+        &mut connection,
+        &mut handoff,
+        &mut tally,
+        &mut shared,
+    );
+    let faults = faults.get();
+    let record = SssEyeSummary {
+        walk: SssWalkSummary::of(&summary.walk, faults),
+        directional: summary.directional,
+        diffuse: summary.diffuse,
+    };
+    // SAFETY: `out` is usable (checked) and writable (contract).
+    unsafe { ptr::write(out, record) };
+    walk_status(faults)
+}
+
+/// The radiance that leaves the medium, `directional / η² + diffuse`, for an eye walk in
+/// a medium of relative index `eta` (finite, > 0), written to `*out`.
+///
+/// # Safety
+/// `summary` is NULL or readable as an `SssEyeSummary`; `out` is NULL or writable as a
+/// `double`.
+#[no_mangle]
+pub unsafe extern "C" fn sss_eye_radiance(
+    summary: *const SssEyeSummary,
+    eta: f32,
+    out: *mut f64,
+) -> SssStatus {
+    if !ptr::usable(out) {
+        return SSS_ERR_NULL;
+    }
+    // SAFETY: `summary` is NULL or readable (contract).
+    let Some(s) = (unsafe { ptr::read(summary) }) else {
+        return SSS_ERR_NULL;
+    };
+    if let Err(status) = crate::types::check_f32(eta, eta.is_finite() && eta > 0.0) {
+        return status;
+    }
+    let kernel = EyeSummary {
+        walk: sss_kernel::walk::WalkSummary {
+            events: 0,
+            reflections: 0,
+            outcome: sss_kernel::walk::Outcome::Exited,
+            ledger: sss_kernel::walk::Ledger::default(),
+        },
+        directional: s.directional,
+        diffuse: s.diffuse,
+    };
+    // SAFETY: `out` is usable (checked) and writable (contract).
+    unsafe { ptr::write(out, kernel.radiance(eta)) };
+    SSS_OK
+}
