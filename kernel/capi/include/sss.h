@@ -691,6 +691,16 @@ uint32_t sss_golden_part_count(void);
 #endif
 
 #if defined(SSS_GOLDEN)
+// Writes the name of part `index` (0-based, in the workload's order) into `buf` with
+// `snprintf` semantics (at most `len − 1` bytes and a NUL) and returns its length; 0, and
+// an empty string, past the end.
+//
+// # Safety
+// `buf` is NULL or writable for `len` bytes.
+size_t sss_golden_part_name(uint32_t index, char *buf, size_t len);
+#endif
+
+#if defined(SSS_GOLDEN)
 // Runs part `index` (0-based, in the workload's order; `SSS_ERR_DOMAIN` past the end)
 // and writes its result to `*out`.
 //

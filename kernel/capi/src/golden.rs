@@ -5,7 +5,7 @@
 use core::ffi::c_char;
 
 use crate::ptr;
-use crate::status::{SssStatus, SSS_ERR_DOMAIN, SSS_ERR_NULL, SSS_OK};
+use crate::status::{SssStatus, TextBuffer, SSS_ERR_DOMAIN, SSS_ERR_NULL, SSS_OK};
 
 /// The length of [`SssGoldenPart::name`], its NUL included.
 pub const SSS_GOLDEN_NAME_LEN: usize = 32;
@@ -28,6 +28,22 @@ pub struct SssGoldenPart {
 #[no_mangle]
 pub extern "C" fn sss_golden_part_count() -> u32 {
     sss_golden::PART_COUNT as u32
+}
+
+/// Writes the name of part `index` (0-based, in the workload's order) into `buf` with
+/// `snprintf` semantics (at most `len − 1` bytes and a NUL) and returns its length; 0, and
+/// an empty string, past the end.
+///
+/// # Safety
+/// `buf` is NULL or writable for `len` bytes.
+#[no_mangle]
+pub unsafe extern "C" fn sss_golden_part_name(index: u32, buf: *mut c_char, len: usize) -> usize {
+    // SAFETY: `buf` is NULL or writable for `len` bytes (this function's contract).
+    let mut text = unsafe { TextBuffer::new(buf, len) };
+    if let Some(part) = sss_golden::PARTS.get(index as usize) {
+        text.write_bytes(part.name.as_bytes());
+    }
+    text.finish()
 }
 
 /// Runs part `index` (0-based, in the workload's order; `SSS_ERR_DOMAIN` past the end)
