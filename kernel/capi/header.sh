@@ -34,14 +34,18 @@ for candidate in "$target_dir/cbindgen/bin/cbindgen" cbindgen; do
         break
     fi
 done
-if [ -z "$cbindgen" ] && command -v apt-get >/dev/null 2>&1 &&
-    apt-cache policy cbindgen 2>/dev/null | grep -q "Candidate: $version"; then
+if [ -z "$cbindgen" ] && command -v apt-get >/dev/null 2>&1; then
     sudo=()
     if [ "$(id -u)" != 0 ]; then sudo=(sudo); fi
-    echo "installing the Debian package cbindgen $version"
-    DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends \
-        cbindgen >/dev/null
-    cbindgen=cbindgen
+    # A fresh machine may have no package lists yet.
+    apt-cache policy cbindgen 2>/dev/null | grep -q "Candidate: $version" ||
+        "${sudo[@]}" apt-get update -qq || true
+    if apt-cache policy cbindgen 2>/dev/null | grep -q "Candidate: $version"; then
+        echo "installing the Debian package cbindgen $version"
+        DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq \
+            --no-install-recommends cbindgen >/dev/null
+        cbindgen=cbindgen
+    fi
 fi
 if [ -z "$cbindgen" ]; then
     echo "installing cbindgen $version with cargo into $target_dir/cbindgen"
