@@ -82,13 +82,17 @@
 mod build;
 mod collapse;
 mod layout;
+mod ray;
 mod surface;
+mod triangle;
 
 use sss_kernel::Vec3;
-use wide::{f32x4, CmpEq, CmpGt, CmpLe, CmpLt};
+use wide::{f32x4, CmpGt, CmpLe};
 
 use super::Aabb;
-use layout::{Leaf, Node4, EMPTY_LEAF, LINK_BITS, LINK_LANES};
+use layout::{Leaf, Node4, LINK_BITS, LINK_LANES};
+use ray::{major_axis, RayData};
+use triangle::{closest_on_triangle, corners, watertight};
 
 pub use surface::MeshSurface;
 pub(crate) use surface::{exit, NOWHERE};
@@ -104,9 +108,6 @@ const STACK: usize = 64;
 const SHORT_STACK: usize = 24;
 /// Exits are accepted down to t = −`EXIT_TOLERANCE` × diagonal (see the module docs).
 pub const EXIT_TOLERANCE: f32 = 1e-6;
-/// Ize's robust slab test ("Robust BVH Ray Traversal", JCGT 2013): the far distance grown
-/// by 2γ₃ (γₙ = nε/(1 − nε), ε = 2⁻²⁴) of the magnitudes involved.
-const ROBUST_MARGIN: f32 = 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
 
 /// Which crossings a ray query reports, by the side of the triangle the ray comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -177,63 +178,6 @@ pub struct Bvh {
 /// point queries) used to skip it, and a child link. 8 bytes.
 type Entry = (f32, u32);
 
-/// Per-ray constants.
-struct RayData {
-    o: [f32; 3],
-    /// The origin and inverse direction, each component splatted over four lanes.
-    o4: [f32x4; 3],
-    inv4: [f32x4; 3],
-    /// Shear constants of the watertight test (for the axis `kz` of the largest |d|).
-    sx: f32,
-    sy: f32,
-    sz: f32,
-}
-
-impl RayData {
-    fn new(o: Vec3, d: Vec3, kz: usize) -> Self {
-        // A zero component gives ±∞ and 0·∞ = NaN in the slab test: keep the inverse finite.
-        let inv = |x: f32| 1.0 / x.abs().max(1e-30).copysign(x);
-        let d = d.to_array();
-        let (kx, ky) = ((kz + 1) % 3, (kz + 2) % 3);
-        let sz = 1.0 / d[kz];
-        let o = o.to_array();
-        Self {
-            o,
-            o4: o.map(f32x4::splat),
-            inv4: d.map(|x| f32x4::splat(inv(x))),
-            sx: d[kx] * sz,
-            sy: d[ky] * sz,
-            sz,
-        }
-    }
-
-    /// Entry distances into the four boxes of a node, clipped below to t_min, and the bit
-    /// mask of the valid lanes whose clipped interval [entry, min(exit, t_max)] is not
-    /// empty. `min`/`max` are SSE's `minps`/`maxps` (`a < b ? a : b`), lane for lane the
-    /// same operations as a scalar `if a < b { a } else { b }`.
-    #[inline(always)]
-    fn slab4(&self, n: &Node4, t_min: f32x4, t_max: f32x4) -> (f32x4, u32) {
-        let [ox, oy, oz] = self.o4;
-        let [ix, iy, iz] = self.inv4;
-        let tx0 = (n.min_x - ox) * ix;
-        let tx1 = (n.max_x - ox) * ix;
-        let ty0 = (n.min_y - oy) * iy;
-        let ty1 = (n.max_y - oy) * iy;
-        let tz0 = (n.min_z - oz) * iz;
-        let tz1 = (n.max_z - oz) * iz;
-        let tn = (tx0.fast_min(tx1).fast_max(ty0.fast_min(ty1)))
-            .fast_max(tz0.fast_min(tz1).fast_max(t_min));
-        let tf = tx0
-            .fast_max(tx1)
-            .fast_min(ty0.fast_max(ty1))
-            .fast_min(tz0.fast_max(tz1));
-        // Grown by the rounding of both ends, whatever their signs (t_min may be < 0).
-        let tf = tf + (tf.abs() + tn.abs()) * f32x4::splat(ROBUST_MARGIN);
-        let hit = tn.cmp_le(tf.fast_min(t_max)).move_mask() as u32;
-        (tn, hit & n.valid)
-    }
-}
-
 /// Squared distances from `p` to the four boxes of a node, and the mask of the valid lanes
 /// within `bound`.
 #[inline(always)]
@@ -283,18 +227,6 @@ fn order_lanes(key: &[f32; 4], mut mask: u32, out: &mut [usize; 4]) -> usize {
     k
 }
 
-/// The axis of the largest |component| (the watertight test's `kz`).
-fn major_axis(d: Vec3) -> usize {
-    let a = d.abs();
-    if a.x >= a.y && a.x >= a.z {
-        0
-    } else if a.y >= a.z {
-        1
-    } else {
-        2
-    }
-}
-
 /// A candidate hit inside the triangle loop: t = `t_num / det` (both sign-normalised).
 #[derive(Clone, Copy)]
 struct Candidate {
@@ -303,128 +235,6 @@ struct Candidate {
     v: f32,
     w: f32,
     det: f32,
-}
-
-/// Woop–Benthin–Wald watertight ray–triangle test, for the ray's major axis `KZ`.
-/// Returns (U, V, W, det, T) with the hit at t = T/det, or `None` for a miss, a triangle
-/// facing the wrong way, or t outside [t_min, t_max].
-#[inline(always)]
-fn watertight<const KZ: usize>(
-    tri: &[f32; 9],
-    r: &RayData,
-    t_min: f32,
-    t_max: f32,
-    facing: Facing,
-    flip: bool,
-) -> Option<(f32, f32, f32, f32, f32)> {
-    let kx = (KZ + 1) % 3;
-    let ky = (KZ + 2) % 3;
-    let o = &r.o;
-    let a = [tri[0] - o[0], tri[1] - o[1], tri[2] - o[2]];
-    let b = [tri[3] - o[0], tri[4] - o[1], tri[5] - o[2]];
-    let c = [tri[6] - o[0], tri[7] - o[1], tri[8] - o[2]];
-    let ax = a[kx] - r.sx * a[KZ];
-    let ay = a[ky] - r.sy * a[KZ];
-    let bx = b[kx] - r.sx * b[KZ];
-    let by = b[ky] - r.sy * b[KZ];
-    let cx = c[kx] - r.sx * c[KZ];
-    let cy = c[ky] - r.sy * c[KZ];
-    let mut u = cx * by - cy * bx;
-    let mut v = ax * cy - ay * cx;
-    let mut w = bx * ay - by * ax;
-    if u == 0.0 || v == 0.0 || w == 0.0 {
-        // On an edge to f32 precision: decide in f64, exactly as the paper prescribes.
-        let f = f64::from;
-        u = (f(cx) * f(by) - f(cy) * f(bx)) as f32;
-        v = (f(ax) * f(cy) - f(ay) * f(cx)) as f32;
-        w = (f(bx) * f(ay) - f(by) * f(ax)) as f32;
-    }
-    if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
-        return None;
-    }
-    let det = u + v + w;
-    // det < 0 ⟺ the ray leaves through the triangle (n · d > 0), for kx, ky, kz a cyclic
-    // permutation and d[kz] > 0; a negative d[kz] mirrors the projection.
-    let exit = (det < 0.0) != flip;
-    match facing {
-        Facing::Both => {}
-        Facing::Exit if exit => {}
-        Facing::Entry if !exit => {}
-        _ => return None,
-    }
-    if det == 0.0 || det.is_nan() {
-        return None;
-    }
-    let az = r.sz * a[KZ];
-    let bz = r.sz * b[KZ];
-    let cz = r.sz * c[KZ];
-    let t = u * az + v * bz + w * cz;
-    // Sign-normalise so that det > 0.
-    let (t, det, u, v, w) = if det < 0.0 {
-        (-t, -det, -u, -v, -w)
-    } else {
-        (t, det, u, v, w)
-    };
-    if t >= t_min * det && t <= t_max * det {
-        Some((u, v, w, det, t))
-    } else {
-        None
-    }
-}
-
-/// Squared distance from `p` to the triangle (a, b, c), with the closest point: Ericson,
-/// *Real-Time Collision Detection*, §5.1.5 (Voronoi regions of the vertices, then of the
-/// edges, then the face).
-#[inline(always)]
-#[allow(clippy::many_single_char_names)]
-pub(crate) fn closest_on_triangle(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
-    let ab = b - a;
-    let ac = c - a;
-    let ap = p - a;
-    let d1 = ab.dot(ap);
-    let d2 = ac.dot(ap);
-    if d1 <= 0.0 && d2 <= 0.0 {
-        return a;
-    }
-    let bp = p - b;
-    let d3 = ab.dot(bp);
-    let d4 = ac.dot(bp);
-    if d3 >= 0.0 && d4 <= d3 {
-        return b;
-    }
-    let vc = d1 * d4 - d3 * d2;
-    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        let v = d1 / (d1 - d3);
-        return a + ab * v;
-    }
-    let cp = p - c;
-    let d5 = ab.dot(cp);
-    let d6 = ac.dot(cp);
-    if d6 >= 0.0 && d5 <= d6 {
-        return c;
-    }
-    let vb = d5 * d2 - d1 * d6;
-    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        let w = d2 / (d2 - d6);
-        return a + ac * w;
-    }
-    let va = d3 * d6 - d5 * d4;
-    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
-        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return b + (c - b) * w;
-    }
-    let denom = 1.0 / (va + vb + vc);
-    let v = vb * denom;
-    let w = vc * denom;
-    a + ab * v + ac * w
-}
-
-fn corners(t: &[f32; 9]) -> [Vec3; 3] {
-    [
-        Vec3::new(t[0], t[1], t[2]),
-        Vec3::new(t[3], t[4], t[5]),
-        Vec3::new(t[6], t[7], t[8]),
-    ]
 }
 
 impl Bvh {
@@ -492,39 +302,6 @@ impl Bvh {
             1 => self.any_impl::<1, SHORT_STACK>(origin, direction, t_min, t_max, facing),
             _ => self.any_impl::<2, SHORT_STACK>(origin, direction, t_min, t_max, facing),
         }
-    }
-
-    /// The triangles of the leaf `link` that can pass the watertight test's edge tests,
-    /// as a lane mask (lane k: triangle `first + k`), and `first`. Four lanes at once, the
-    /// same f32 operations as [`watertight`]: a lane is dropped only if its U, V, W are
-    /// all non-zero and of mixed signs, where the scalar test gives `None` too; the lanes
-    /// kept go through the scalar test, so the answers are the same bit for bit.
-    #[inline(always)]
-    fn leaf_candidates<const KZ: usize>(&self, link: u32, r: &RayData) -> (&Leaf, u32) {
-        let Some(leaf) = self.leaves.get((link >> LINK_BITS) as usize) else {
-            return (&EMPTY_LEAF, 0);
-        };
-        let kx = (KZ + 1) % 3;
-        let ky = (KZ + 2) % 3;
-        let v = &leaf.v;
-        let o = &r.o4;
-        let (sx, sy) = (f32x4::splat(r.sx), f32x4::splat(r.sy));
-        let (az, bz, cz) = (v[KZ] - o[KZ], v[3 + KZ] - o[KZ], v[6 + KZ] - o[KZ]);
-        let ax = (v[kx] - o[kx]) - sx * az;
-        let ay = (v[ky] - o[ky]) - sy * az;
-        let bx = (v[3 + kx] - o[kx]) - sx * bz;
-        let by = (v[3 + ky] - o[ky]) - sy * bz;
-        let cx = (v[6 + kx] - o[kx]) - sx * cz;
-        let cy = (v[6 + ky] - o[ky]) - sy * cz;
-        let u = cx * by - cy * bx;
-        let vv = ax * cy - ay * cx;
-        let w = bx * ay - by * ax;
-        let zero = f32x4::splat(0.0);
-        let any_zero = u.cmp_eq(zero) | vv.cmp_eq(zero) | w.cmp_eq(zero);
-        let neg = u.cmp_lt(zero) | vv.cmp_lt(zero) | w.cmp_lt(zero);
-        let pos = u.cmp_gt(zero) | vv.cmp_gt(zero) | w.cmp_gt(zero);
-        let rejected = (neg & pos).move_mask() as u32 & !(any_zero.move_mask() as u32);
-        (leaf, link & LINK_LANES & !rejected)
     }
 
     /// The hit on the triangle in lane `slot & 3` of packet `slot >> 2` at ray parameter `t`,
