@@ -40,9 +40,9 @@ impl Node {
 }
 
 /// A 4-wide node: the boxes of up to four children in SoA order (so that one pass of
-/// four-lane SIMD arithmetic tests them all), and for each child a [`link`]: a node index
-/// or a run of triangles in leaf order. `valid` has a bit for each used lane. 128 bytes,
-/// two cache lines.
+/// four-lane SIMD arithmetic tests them all), and for each child a [link](LINK_BITS): a
+/// node index or a run of triangles in leaf order. `valid` has a bit for each used lane.
+/// 128 bytes, two cache lines.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
 pub(super) struct Node4 {

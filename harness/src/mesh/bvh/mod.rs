@@ -75,6 +75,27 @@
 //! geometric normal.
 //!
 //! [`Surface::intersect`]: sss_kernel::geometry::Surface::intersect
+//!
+//! ## Files
+//! * `mod.rs`: the result types ([`Hit`], [`ClosestPoint`]), [`Facing`], the [`Bvh`] type
+//!   with its accessors, and the constants the queries share.
+//! * `layout.rs`: the node and packet layouts: the build's binary nodes and sibling pairs,
+//!   the 4-wide nodes and their child links, and the leaf packets.
+//! * `build.rs`: [`Bvh::new`] and the binned SAH build of the binary tree.
+//! * `collapse.rs`: the binary tree collapsed into the two 4-wide trees (by largest area
+//!   for the closest-point query, by surface area for the ray and ball queries) and the
+//!   leaves packed into leaf packets.
+//! * `ray.rs`: the per-ray constants and the robust four-lane slab test.
+//! * `triangle.rs`: the watertight ray–triangle test (with its four-lane edge filter over a
+//!   leaf packet) and the closest point on a triangle.
+//! * `traverse.rs`: the ray queries [`Bvh::closest_hit`], [`Bvh::any_hit`] and
+//!   [`Bvh::all_hits`].
+//! * `ball.rs`: the ball query [`Bvh::ball_intersects`].
+//! * `closest.rs`: the closest-point query [`Bvh::closest_point`].
+//! * `reference.rs`: the brute-force references (the `*_brute_force` methods and
+//!   [`Bvh::triangle_corners`]) that tests and benchmarks check the queries against, and
+//!   that the queries fall back on when a stack would overflow.
+//! * `surface.rs`: [`MeshSurface`], the kernel's `Surface` over a mesh.
 
 mod ball;
 mod build;
