@@ -3,7 +3,7 @@
 //! [`Connection`] for next-event estimation inside the medium, and its [`Irradiance`] at
 //! surface points for the dipole's E(x_i).
 
-use sss_kernel::geometry::SurfacePoint;
+use sss_kernel::rng::unit_f32;
 use sss_kernel::walk::{Connection, Irradiance, LightSample};
 use sss_kernel::{Medium, Rng, Vec3};
 
