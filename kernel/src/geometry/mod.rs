@@ -1,15 +1,19 @@
 //! The surface of the medium, as the walks see it (method §6): where a segment leaves the
 //! medium, whether a ball around a point is free of surface (the core-region test), and the
-//! surface point nearest to a point (the `nearest` source placement).
+//! surface point nearest to a point (the `nearest` source placement); and, for the
+//! incidence-point sampler (method §7), every crossing of a probe segment
+//! ([`ProbeSurface`], into a fixed-capacity [`HitBuffer`]).
 //!
-//! An embedding renderer implements [`Surface`] over its own geometry (the harness does so
-//! with a BVH over triangles); the kernel ships exact analytic ones: [`HalfSpace`],
-//! [`Slab`] and [`Wedge`].
+//! An embedding renderer implements [`Surface`] and [`ProbeSurface`] over its own geometry
+//! (the harness does so with a BVH over triangles); the kernel ships exact analytic ones:
+//! [`HalfSpace`], [`Slab`] and [`Wedge`].
 
 mod plane;
+mod probe;
 mod shapes;
 
 pub use plane::Plane;
+pub use probe::{HitBuffer, ProbeSurface, MAX_PROBE_HITS};
 pub use shapes::{HalfSpace, Slab, Wedge, WedgeError};
 
 use glam::Vec3;
@@ -22,7 +26,8 @@ pub struct SurfacePoint {
     /// The unit normal at `point`, pointing out of the medium.
     pub normal: Vec3,
     /// Distance from the query's origin to `point`: the segment parameter for
-    /// [`Surface::intersect`], the Euclidean distance for [`Surface::closest_point`].
+    /// [`Surface::intersect`] and [`ProbeSurface::segment_hits`], the Euclidean distance
+    /// for [`Surface::closest_point`].
     pub distance: f32,
 }
 

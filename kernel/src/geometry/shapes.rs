@@ -1,12 +1,15 @@
 //! Exact analytic media: the half-space (E1, E3), the slab of finite thickness, and the
 //! wedge (E4). Each is a convex intersection of half-spaces, so the first outward plane
-//! crossing is the exit, and the distance to the surface is the least plane depth.
+//! crossing is the exit, and the distance to the surface is the least plane depth. Each is
+//! also a [`ProbeSurface`]: a crossing of one face plane is a surface point where it lies
+//! inside every other half-space, so the wedge's two faces are finite half-planes meeting
+//! at the edge, not two infinite planes.
 
 use core::fmt;
 
 use glam::Vec3;
 
-use super::{Plane, Surface, SurfacePoint};
+use super::{HitBuffer, Plane, ProbeSurface, Surface, SurfacePoint};
 
 /// First outward crossing of a convex intersection of half-spaces within `t_max`.
 fn convex_intersect(
@@ -46,6 +49,41 @@ fn convex_closest(planes: &[Plane], point: Vec3) -> SurfacePoint {
         }
     }
     best
+}
+
+/// Every crossing of the segment a→b with the faces of a convex intersection of
+/// half-spaces: a proper crossing of one face plane (the endpoints on opposite sides, or
+/// one exactly on it), snapped onto the plane, counts where the point is inside every
+/// other half-space to a rounding tolerance of 1e-5 · (1 + max |a_k| + ‖b − a‖). Its
+/// distance is its parameter along the segment from a. A degenerate or non-finite segment
+/// has none.
+fn convex_segment_hits(planes: &[Plane], a: Vec3, b: Vec3, hits: &mut HitBuffer) {
+    let ab = b - a;
+    let length = ab.length();
+    if !(length > 0.0 && length.is_finite()) {
+        return;
+    }
+    let direction = ab / length;
+    let tolerance = 1e-5 * (1.0 + a.abs().max_element() + length);
+    for (i, plane) in planes.iter().enumerate() {
+        let (da, db) = (plane.signed_distance(a), plane.signed_distance(b));
+        if (da > 0.0 && db > 0.0) || (da < 0.0 && db < 0.0) || da == db {
+            continue;
+        }
+        let s = da / (da - db); // in [0, 1]
+        let point = plane.project(a + ab * s).point;
+        let inside_others = planes
+            .iter()
+            .enumerate()
+            .all(|(j, other)| j == i || other.signed_distance(point) <= tolerance);
+        if inside_others {
+            hits.push(SurfacePoint {
+                point,
+                normal: plane.normal,
+                distance: (point - a).dot(direction),
+            });
+        }
+    }
 }
 
 fn convex_ball_is_free(planes: &[Plane], point: Vec3, radius: f32) -> bool {
@@ -136,6 +174,13 @@ impl Slab {
     }
 }
 
+impl ProbeSurface for HalfSpace {
+    /// The crossing of the plane z = 0, if the segment crosses it (at most one).
+    fn segment_hits(&self, a: Vec3, b: Vec3, hits: &mut HitBuffer) {
+        convex_segment_hits(&[Self::PLANE], a, b, hits);
+    }
+}
+
 impl Surface for Slab {
     fn intersect(&self, origin: Vec3, direction: Vec3, t_max: f32) -> Option<SurfacePoint> {
         convex_intersect(&self.planes, origin, direction, t_max)
@@ -145,6 +190,13 @@ impl Surface for Slab {
     }
     fn closest_point(&self, point: Vec3) -> SurfacePoint {
         convex_closest(&self.planes, point)
+    }
+}
+
+impl ProbeSurface for Slab {
+    /// The crossings of the two faces (at most two).
+    fn segment_hits(&self, a: Vec3, b: Vec3, hits: &mut HitBuffer) {
+        convex_segment_hits(&self.planes, a, b, hits);
     }
 }
 
@@ -224,5 +276,12 @@ impl Surface for Wedge {
     }
     fn closest_point(&self, point: Vec3) -> SurfacePoint {
         convex_closest(&self.planes, point)
+    }
+}
+
+impl ProbeSurface for Wedge {
+    /// The crossings of the two half-plane faces (at most two).
+    fn segment_hits(&self, a: Vec3, b: Vec3, hits: &mut HitBuffer) {
+        convex_segment_hits(&self.planes, a, b, hits);
     }
 }
