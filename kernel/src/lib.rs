@@ -59,6 +59,7 @@ pub mod fresnel;
 mod fuzzing;
 pub mod geometry;
 pub mod hybrid;
+pub mod incidence;
 pub mod lambert_w;
 pub mod medium;
 #[doc = include_str!("../docs/method.md")]
