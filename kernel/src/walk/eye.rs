@@ -1,5 +1,6 @@
 //! The eye walk: a path from the camera, with next-event estimation at every scattering
-//! event and, for the hybrid, the uniform-diffuse hand-off L_ud on a switch (method §6–7).
+//! event and, for the hybrid, the uniform-diffuse hand-off L_ud on a switch (method §6–7):
+//! [`PlanarHandoff`] on a plane, [`ProbeHandoff`] on any [`ProbeSurface`].
 
 use glam::Vec3;
 use rand_core::Rng;
@@ -7,8 +8,9 @@ use rand_core::Rng;
 use super::{path, PathStart, Tally, WalkConfig, WalkSummary};
 use crate::dipole::Dipole;
 use crate::frame::Frame;
-use crate::geometry::Surface;
+use crate::geometry::{ProbeSurface, Surface};
 use crate::hybrid::IsotropicSource;
+use crate::incidence::IncidenceSampler;
 use crate::medium::Medium;
 use crate::phase::hg_eval;
 use crate::rng::unit_f32;
@@ -71,6 +73,52 @@ impl<E: Irradiance> Handoff for PlanarHandoff<'_, E> {
             source.centre + frame.to_world(Vec3::new(radius * cos_phi, radius * sin_phi, 0.0));
         let flux = self.irradiance.irradiance(x_i, source.normal);
         (f64::from(source.weight) * pair.total() * f64::from(flux) / core::f64::consts::PI) as f32
+    }
+}
+
+/// The kernel's hand-off on any surface (method §6.11, §7): x_i sampled on the actual
+/// surface around the source's centre c by the incidence sampler of method §7, from the
+/// source's corrected-dipole profile R_da(·; z_ra), and
+///
+/// `L_ud = w_iso · R_da(‖x_i − c‖; z_ra) · E(x_i) F_t(η, ω_i) / (π · pdf(x_i))`
+///
+/// with E F_t from [`Irradiance`] at x_i and its outward normal, pdf the MIS density per
+/// unit area ([`IncidenceSampler::sample`]). Returns 0 when no point is found or the
+/// irradiance is not > 0. Draws the sampler's five ξ on every call. The host supplies the
+/// probe query ([`ProbeSurface`]) and the irradiance; on a plane through c it has the
+/// expectation of [`PlanarHandoff`].
+#[derive(Debug)]
+pub struct ProbeHandoff<'a, S: ?Sized, E> {
+    /// The medium's surface, for the probes.
+    pub surface: &'a S,
+    /// The medium's dipole (for the corrected pair of each source).
+    pub dipole: &'a Dipole,
+    /// The lights, as irradiance at a surface point.
+    pub irradiance: E,
+    /// The sampler and its buffers (one per thread; its counters keep counting).
+    pub sampler: &'a mut IncidenceSampler,
+}
+
+impl<S: ProbeSurface + ?Sized, E: Irradiance> Handoff for ProbeHandoff<'_, S, E> {
+    fn uniform_diffuse<R: Rng + ?Sized>(&mut self, source: &IsotropicSource, rng: &mut R) -> f32 {
+        let pair = source.dipole(self.dipole);
+        let Some(x_i) = self
+            .sampler
+            .sample(self.surface, source.centre, source.normal, &pair, rng)
+        else {
+            return 0.0;
+        };
+        let flux = self
+            .irradiance
+            .irradiance(x_i.point.point, x_i.point.normal);
+        if !(flux > 0.0) {
+            return 0.0;
+        }
+        (f64::from(source.weight)
+            * pair.eval(x_i.distance)
+            * f64::from(flux)
+            * core::f64::consts::FRAC_1_PI
+            / x_i.pdf) as f32
     }
 }
 

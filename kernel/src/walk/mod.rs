@@ -13,7 +13,9 @@ mod path;
 pub mod photon;
 pub mod tally;
 
-pub use eye::{eye_walk, Connection, EyeSummary, Handoff, Irradiance, LightSample, PlanarHandoff};
+pub use eye::{
+    eye_walk, Connection, EyeSummary, Handoff, Irradiance, LightSample, PlanarHandoff, ProbeHandoff,
+};
 pub use photon::photon_walk;
 pub use tally::{Ledger, Outcome, Tally, WalkSummary};
 
