@@ -81,10 +81,12 @@ pub fn run(args: &MergeArgs) -> Result<(), CliError> {
     let render = match &first.kind {
         Kind::Slab => false,
         Kind::Render => true,
-        Kind::Other(other) => return Err(CliError::Input(format!(
+        Kind::Other(other) => {
+            return Err(CliError::Input(format!(
             "{}: cannot merge partials of kind {other:?}: this sss merges slab and render partials",
             partials[0].path.display()
-        ))),
+        )))
+        }
     };
     let (kind, theirs, foreign) = if render {
         (
