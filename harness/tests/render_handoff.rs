@@ -1,15 +1,16 @@
-//! method §7 on a plane: the renderer's probe hand-off has the same expectation as the
-//! kernel's exact `PlanarHandoff`, with a non-uniform irradiance (a shadow edge).
+//! method §7 on a plane: the kernel's probe hand-off, with the renderer's irradiance, has
+//! the same expectation as the kernel's exact `PlanarHandoff`, with a non-uniform
+//! irradiance (a shadow edge); and on the bunny no probe of a render is cut by the
+//! hit buffer's capacity.
 
 use sss_harness::render::connection::SurfaceIrradiance;
-use sss_harness::render::incidence::IncidenceSampler;
-use sss_harness::render::integrator::ProbeHandoff;
 use sss_harness::render::{Light, Lights, Occluder};
 use sss_kernel::dipole::Dipole;
 use sss_kernel::geometry::HalfSpace;
 use sss_kernel::hybrid::IsotropicSource;
+use sss_kernel::incidence::IncidenceSampler;
 use sss_kernel::rng::stream;
-use sss_kernel::walk::{Handoff, PlanarHandoff};
+use sss_kernel::walk::{Handoff, PlanarHandoff, ProbeHandoff};
 use sss_kernel::{Medium, Vec3};
 
 fn mean_and_stderr(v: &[f64]) -> (f64, f64) {
@@ -51,12 +52,15 @@ fn probe_handoff_on_a_plane_matches_the_planar_handoff() {
         let probe: Vec<f64> = (0..n)
             .map(|i| {
                 let mut h = ProbeHandoff {
-                    geometry: &HalfSpace,
-                    lights: &lights,
+                    surface: &HalfSpace,
                     dipole: &dipole,
-                    eta: medium.eta(),
-                    channel: 0,
-                    through: None,
+                    irradiance: SurfaceIrradiance {
+                        geometry: &HalfSpace,
+                        lights: &lights,
+                        eta: medium.eta(),
+                        channel: 0,
+                        through: None,
+                    },
                     sampler: &mut sampler,
                 };
                 f64::from(h.uniform_diffuse(&source, &mut stream(40 + k as u64, i)))
@@ -86,5 +90,35 @@ fn probe_handoff_on_a_plane_matches_the_planar_handoff() {
             "probe {mp} ± {sp}, planar {mq} ± {sq}"
         );
         assert!(se < 0.02 * mq, "the test resolves 2 %: {se} vs {mq}");
+    }
+}
+
+/// The bunny scene's hybrid and Jensen samples, through one kernel sampler: its probes
+/// all fit the kernel's hit buffer (none is cut by the capacity rule of method §7.3), and
+/// there are many of them.
+#[test]
+fn no_probe_of_a_bunny_render_is_truncated() {
+    use sss_harness::render::integrator::render_sample;
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/bunny.toml");
+    let mut scene = sss_harness::scene::load_scene(&path).unwrap();
+    for method in ["hybrid", "jensen"] {
+        scene.settings.method = method.parse().unwrap();
+        let mut sampler = IncidenceSampler::new();
+        let (width, height) = (scene.camera.width, scene.camera.height);
+        for row in 0..height {
+            for column in 0..width {
+                for sample in 0..2 {
+                    let _ =
+                        render_sample(&scene, &scene.surface, column, row, sample, &mut sampler);
+                }
+            }
+        }
+        println!(
+            "{method}: {} probes, {} truncated",
+            sampler.probes(),
+            sampler.truncated_probes()
+        );
+        assert!(sampler.probes() > 10_000, "{method}: {}", sampler.probes());
+        assert_eq!(sampler.truncated_probes(), 0, "{method}");
     }
 }

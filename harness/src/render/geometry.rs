@@ -1,30 +1,29 @@
-//! The renderer's view of the medium's surface: the kernel's [`Surface`] (what the walks
-//! ask from inside) plus the queries a renderer needs from outside and along probes.
+//! The renderer's view of the medium's surface: the kernel's [`ProbeSurface`] (the
+//! [`Surface`] the walks ask from inside, plus the probe segments of the incidence-point
+//! sampling of method §7) and the queries a renderer needs from outside.
 //!
 //! * [`Geometry::hit_from_outside`]: the closest point where a ray from outside (a camera
 //!   ray) enters the medium, with the outward normal there;
-//! * [`Geometry::probe`]: every crossing of a segment with the surface, for the
-//!   incidence-point sampling of method §7 (pbrt-v3's `SeparableBSSRDF::Sample_Sp` chains
-//!   intersections along its probe segment in the same way);
 //! * [`Geometry::occluded`]: whether the medium itself blocks a light ray leaving a
 //!   surface point (self-shadowing; never for the convex analytic shapes).
 //!
 //! Implemented here for the kernel's analytic [`HalfSpace`], [`Slab`] and [`Wedge`], each
-//! a convex intersection of half-spaces: a hit on one face plane counts only where the
-//! point lies inside every other half-space (so the wedge's two faces are finite
-//! half-planes meeting at the edge, not two infinite planes). A triangle mesh implements
-//! the same trait over its BVH and plugs into [`SceneSurface::Custom`].
+//! a convex intersection of half-spaces (the kernel implements their probes): a ray enters
+//! where it is inside every half-space. A triangle mesh implements the same traits over its
+//! BVH and plugs into [`SceneSurface::Custom`].
 
 use std::sync::Arc;
 
-use sss_kernel::geometry::{HalfSpace, Plane, Slab, Surface, SurfacePoint, Wedge};
+use sss_kernel::geometry::{
+    HalfSpace, HitBuffer, Plane, ProbeSurface, Slab, Surface, SurfacePoint, Wedge,
+};
 use sss_kernel::Vec3;
 
-/// The renderer's geometry: the kernel's [`Surface`] plus outside and probe queries.
+/// The renderer's geometry: the kernel's [`ProbeSurface`] plus outside queries.
 ///
 /// Like [`Surface`], every method is total (no panic for finite input) and
 /// deterministic; `Sync` because pixels are rendered in parallel.
-pub trait Geometry: Surface + Sync {
+pub trait Geometry: ProbeSurface + Sync {
     /// The first point where the ray `origin + t·direction`, `0 ≤ t ≤ t_max`, enters the
     /// medium from outside, with the outward normal there and `distance` = t; `None` if it
     /// misses. `direction` is unit and `origin` outside the medium (a camera).
@@ -33,13 +32,6 @@ pub trait Geometry: Surface + Sync {
     /// (`normal · direction < 0`); an origin inside the medium returns `None` or a far hit,
     /// never a panic.
     fn hit_from_outside(&self, origin: Vec3, direction: Vec3, t_max: f32) -> Option<SurfacePoint>;
-
-    /// Appends to `hits` every point where the segment from `a` to `b` crosses the
-    /// surface, each with its outward normal and `distance` = its parameter along the
-    /// segment measured from `a` (in length units), in any order; `hits` is not cleared.
-    /// Used by the incidence-point sampler (method §7); a degenerate segment (`a == b`) has
-    /// no hits.
-    fn probe(&self, a: Vec3, b: Vec3, hits: &mut Vec<SurfacePoint>);
 
     /// Whether the medium blocks the segment from the surface point `from` (outward unit
     /// `normal`) to `to` (a light; for a directional light, a point far along its
@@ -53,9 +45,6 @@ pub trait Geometry: Surface + Sync {
 impl<G: Geometry + ?Sized> Geometry for &G {
     fn hit_from_outside(&self, origin: Vec3, direction: Vec3, t_max: f32) -> Option<SurfacePoint> {
         (**self).hit_from_outside(origin, direction, t_max)
-    }
-    fn probe(&self, a: Vec3, b: Vec3, hits: &mut Vec<SurfacePoint>) {
-        (**self).probe(a, b, hits);
     }
     fn occluded(&self, from: Vec3, normal: Vec3, to: Vec3) -> bool {
         (**self).occluded(from, normal, to)
@@ -130,45 +119,9 @@ fn convex_hit_from_outside(
     })
 }
 
-/// Every crossing of the segment a→b with the faces of a convex intersection: a crossing
-/// of one face plane counts where the point is inside all the other half-spaces (to a
-/// rounding tolerance relative to the segment's length).
-fn convex_probe(planes: &[Plane], a: Vec3, b: Vec3, hits: &mut Vec<SurfacePoint>) {
-    let ab = b - a;
-    let length = ab.length();
-    if !(length > 0.0 && length.is_finite()) {
-        return;
-    }
-    let direction = ab / length;
-    let tolerance = 1e-5 * (1.0 + a.abs().max_element() + length);
-    for (i, plane) in planes.iter().enumerate() {
-        let (da, db) = (plane.signed_distance(a), plane.signed_distance(b));
-        // A proper crossing: the endpoints on opposite sides (or one exactly on it).
-        if (da > 0.0 && db > 0.0) || (da < 0.0 && db < 0.0) || da == db {
-            continue;
-        }
-        let s = da / (da - db); // in [0, 1]
-        let point = plane.project(a + ab * s).point;
-        let inside_others = planes
-            .iter()
-            .enumerate()
-            .all(|(j, other)| j == i || other.signed_distance(point) <= tolerance);
-        if inside_others {
-            hits.push(SurfacePoint {
-                point,
-                normal: plane.normal,
-                distance: (point - a).dot(direction),
-            });
-        }
-    }
-}
-
 impl Geometry for HalfSpace {
     fn hit_from_outside(&self, origin: Vec3, direction: Vec3, t_max: f32) -> Option<SurfacePoint> {
         convex_hit_from_outside(&halfspace_planes(), origin, direction, t_max)
-    }
-    fn probe(&self, a: Vec3, b: Vec3, hits: &mut Vec<SurfacePoint>) {
-        convex_probe(&halfspace_planes(), a, b, hits);
     }
     fn occluded(&self, _: Vec3, _: Vec3, _: Vec3) -> bool {
         false
@@ -179,9 +132,6 @@ impl Geometry for Slab {
     fn hit_from_outside(&self, origin: Vec3, direction: Vec3, t_max: f32) -> Option<SurfacePoint> {
         convex_hit_from_outside(&slab_planes(self), origin, direction, t_max)
     }
-    fn probe(&self, a: Vec3, b: Vec3, hits: &mut Vec<SurfacePoint>) {
-        convex_probe(&slab_planes(self), a, b, hits);
-    }
     fn occluded(&self, _: Vec3, _: Vec3, _: Vec3) -> bool {
         false
     }
@@ -190,9 +140,6 @@ impl Geometry for Slab {
 impl Geometry for Wedge {
     fn hit_from_outside(&self, origin: Vec3, direction: Vec3, t_max: f32) -> Option<SurfacePoint> {
         convex_hit_from_outside(&self.faces(), origin, direction, t_max)
-    }
-    fn probe(&self, a: Vec3, b: Vec3, hits: &mut Vec<SurfacePoint>) {
-        convex_probe(&self.faces(), a, b, hits);
     }
     fn occluded(&self, _: Vec3, _: Vec3, _: Vec3) -> bool {
         false
@@ -250,12 +197,15 @@ impl Surface for SceneSurface {
     }
 }
 
+impl ProbeSurface for SceneSurface {
+    fn segment_hits(&self, a: Vec3, b: Vec3, hits: &mut HitBuffer) {
+        dispatch!(self, s => s.segment_hits(a, b, hits))
+    }
+}
+
 impl Geometry for SceneSurface {
     fn hit_from_outside(&self, origin: Vec3, direction: Vec3, t_max: f32) -> Option<SurfacePoint> {
         dispatch!(self, s => s.hit_from_outside(origin, direction, t_max))
-    }
-    fn probe(&self, a: Vec3, b: Vec3, hits: &mut Vec<SurfacePoint>) {
-        dispatch!(self, s => s.probe(a, b, hits))
     }
     fn occluded(&self, from: Vec3, normal: Vec3, to: Vec3) -> bool {
         dispatch!(self, s => s.occluded(from, normal, to))
@@ -290,37 +240,11 @@ mod tests {
             .hit_from_outside(Vec3::new(0.0, 0.0, -5.0), Vec3::Z, 10.0)
             .unwrap();
         assert_eq!((bottom.point.z, bottom.normal), (-2.0, Vec3::NEG_Z));
-        let mut hits = Vec::new();
-        slab.probe(
-            Vec3::new(0.0, 0.0, 1.0),
-            Vec3::new(0.0, 0.0, -3.0),
-            &mut hits,
-        );
-        assert_eq!(hits.len(), 2);
     }
 
     #[test]
-    fn wedge_faces_are_half_planes() {
+    fn wedge_is_entered_from_below_through_the_tilted_face() {
         let wedge = Wedge::new(std::f32::consts::FRAC_PI_4).unwrap();
-        // A vertical line at x = 1 crosses the top face at z = 0 and the tilted face at
-        // z = −1; at x = −1 the planes cross outside the wedge: no hits.
-        let mut hits = Vec::new();
-        wedge.probe(
-            Vec3::new(1.0, 0.0, 3.0),
-            Vec3::new(1.0, 0.0, -3.0),
-            &mut hits,
-        );
-        assert_eq!(hits.len(), 2);
-        hits.sort_by(|a, b| a.distance.total_cmp(&b.distance));
-        assert!((hits[0].point.z - 0.0).abs() < 1e-6);
-        assert!((hits[1].point.z + 1.0).abs() < 1e-5, "{:?}", hits[1]);
-        hits.clear();
-        wedge.probe(
-            Vec3::new(-1.0, 0.0, 3.0),
-            Vec3::new(-1.0, 0.0, -3.0),
-            &mut hits,
-        );
-        assert!(hits.is_empty(), "{hits:?}");
         // From below, a camera ray enters through the tilted face.
         let hit = wedge
             .hit_from_outside(Vec3::new(1.0, 0.0, -5.0), Vec3::Z, 100.0)

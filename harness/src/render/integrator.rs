@@ -7,10 +7,11 @@
 //!
 //! * **MC**: the kernel's eye walk, pure Monte Carlo, with next-event estimation through
 //!   the straight-line connection ([`StraightConnection`]).
-//! * **Hybrid**: the same walk with the switch rule; at a switch the hand-off samples x_i
-//!   around the source's dipole centre by method §7 ([`IncidenceSampler`]) from the
-//!   source's corrected-dipole profile and adds
-//!   `L_ud = w_iso · R_da(‖x_i − c‖; z_ra) · F_t(η, ω_i) E(x_i) / (π · pdf(x_i))`.
+//! * **Hybrid**: the same walk with the switch rule; at a switch the kernel's
+//!   [`ProbeHandoff`] samples x_i around the source's dipole centre by method §7
+//!   ([`IncidenceSampler`]) from the source's corrected-dipole profile and adds
+//!   `L_ud = w_iso · R_da(‖x_i − c‖; z_ra) · F_t(η, ω_i) E(x_i) / (π · pdf(x_i))`, with
+//!   the irradiance from [`SurfaceIrradiance`].
 //! * **Jensen**: S⁽¹⁾ + S_d. S⁽¹⁾: s_o' sampled along the refracted eye ray with pdf
 //!   σt e^(−σt s_o') (a sample beyond the ray's exit from the medium scores 0), the
 //!   straight-line connection to a light, `(σs/σt) F_t(ω_o) p(ω_i'·ω_o') · value`, where
@@ -35,68 +36,22 @@
 
 use sss_kernel::flight::sample_free_flight;
 use sss_kernel::fresnel::{fresnel_transmittance, refract};
-use sss_kernel::hybrid::IsotropicSource;
+use sss_kernel::incidence::IncidenceSampler;
 use sss_kernel::phase::hg_eval;
 use sss_kernel::rng::{stream, unit_f32, Stream};
 use sss_kernel::walk::{
-    eye_walk, refract_in, Connection, Handoff, LightSample, Outcome, PathStart, WalkConfig,
+    eye_walk, refract_in, Connection, LightSample, Outcome, PathStart, ProbeHandoff, WalkConfig,
 };
-use sss_kernel::{Medium, Rng, Vec3};
+use sss_kernel::{Medium, Vec3};
 
-use super::connection::StraightConnection;
+use super::connection::{StraightConnection, SurfaceIrradiance};
 use super::film::{stream_index, SampleValue};
 use super::geometry::Geometry;
-use super::incidence::IncidenceSampler;
-use super::light::Lights;
 use super::scene::Scene;
 use crate::method::{Method, SingleScatter};
 
 /// 1/π.
 const INV_PI: f64 = std::f64::consts::FRAC_1_PI;
-
-/// The hybrid's hand-off over the renderer's geometry (method §6–7): x_i by the incidence
-/// sampler around the source's centre, from its corrected-dipole profile.
-pub struct ProbeHandoff<'a, G: ?Sized> {
-    /// The medium's surface.
-    pub geometry: &'a G,
-    /// The lights.
-    pub lights: &'a Lights,
-    /// This channel's dipole (for R_da's σtr and 4AD).
-    pub dipole: &'a sss_kernel::dipole::Dipole,
-    /// η of the medium.
-    pub eta: f32,
-    /// The channel.
-    pub channel: usize,
-    /// As in [`Lights::transmission`].
-    pub through: Option<f32>,
-    /// Scratch buffers.
-    pub sampler: &'a mut IncidenceSampler,
-}
-
-impl<G: Geometry + ?Sized> Handoff for ProbeHandoff<'_, G> {
-    fn uniform_diffuse<R: Rng + ?Sized>(&mut self, source: &IsotropicSource, rng: &mut R) -> f32 {
-        let pair = source.dipole(self.dipole);
-        let Some(x_i) =
-            self.sampler
-                .sample(self.geometry, source.centre, source.normal, &pair, rng)
-        else {
-            return 0.0;
-        };
-        let flux = self.lights.irradiance(
-            self.geometry,
-            self.eta,
-            x_i.point.point,
-            x_i.point.normal,
-            self.channel,
-            self.through,
-        );
-        if !(flux > 0.0) {
-            return 0.0;
-        }
-        (f64::from(source.weight) * pair.eval(x_i.distance) * f64::from(flux) * INV_PI / x_i.pdf)
-            as f32
-    }
-}
 
 /// Renders one camera sample of pixel (`column`, `row`): sample `sample` of the render.
 #[must_use]
@@ -211,12 +166,15 @@ fn walk<G: Geometry + ?Sized>(
         rays: scene.shadow_rays(channel),
     };
     let mut handoff = ProbeHandoff {
-        geometry,
-        lights: &scene.lights,
+        surface: geometry,
         dipole: &scene.material.dipoles[channel],
-        eta: medium.eta(),
-        channel,
-        through: scene.through_medium(channel),
+        irradiance: SurfaceIrradiance {
+            geometry,
+            lights: &scene.lights,
+            eta: medium.eta(),
+            channel,
+            through: scene.through_medium(channel),
+        },
         sampler,
     };
     // With exact transport at η = 1 a path that leaves the medium goes on in a straight

@@ -2,11 +2,13 @@
 //! gives the kernel's [`Surface`]).
 //!
 //! * `hit_from_outside`: the BVH's closest entry-facing hit (`normal · direction < 0`);
-//! * `probe`: every crossing of the segment in one BVH traversal ([`crate::mesh::Bvh::all_hits`]),
-//!   nearest first, each kept only if it lies at least the mesh's offset (a few
-//!   millionths of its diagonal) beyond the last one kept, at most [`MAX_PROBE_HITS`]:
-//!   crossings closer together than that merge (only at grazing edges, with a negligible
-//!   effect on the incidence sampler). Equal-t crossings are ordered by triangle index;
+//! * `segment_hits` (the kernel's [`ProbeSurface`]): every crossing of the segment in one
+//!   BVH traversal ([`crate::mesh::Bvh::all_hits`], at most 4 · [`MAX_PROBE_HITS`]),
+//!   nearest first, each pushed only if it lies at least the mesh's offset (a few
+//!   millionths of its diagonal) beyond the last one pushed: crossings closer together
+//!   than that merge (only at grazing edges, with a negligible effect on the incidence
+//!   sampler). Equal-t crossings are ordered by triangle index. The kernel's
+//!   [`HitBuffer`] keeps the first [`MAX_PROBE_HITS`] and counts the rest;
 //! * `occluded`: the BVH's any-hit query from a point offset along the normal.
 //!
 //! The kernel's two hot queries first ask a [`DistanceGrid`] (a proven lower bound D(p)
@@ -23,15 +25,11 @@
 
 use std::sync::Arc;
 
-use sss_kernel::geometry::{Surface, SurfacePoint};
+use sss_kernel::geometry::{HitBuffer, ProbeSurface, Surface, SurfacePoint, MAX_PROBE_HITS};
 use sss_kernel::Vec3;
 
 use super::geometry::{Geometry, SceneSurface};
 use crate::mesh::{distance_grid, DistanceGrid, Facing, Mesh, MeshSurface, VertexKdTree};
-
-/// The most crossings one probe collects (a probe segment through a closed mesh crosses
-/// it an even number of times; real meshes seldom exceed a handful).
-pub const MAX_PROBE_HITS: usize = 64;
 
 /// A closed, outward-wound mesh as a renderer [`Geometry`].
 #[derive(Clone, Debug)]
@@ -155,7 +153,21 @@ impl Geometry for MeshGeometry {
             })
     }
 
-    fn probe(&self, a: Vec3, b: Vec3, hits: &mut Vec<SurfacePoint>) {
+    fn occluded(&self, from: Vec3, normal: Vec3, to: Vec3) -> bool {
+        let start = from + normal * self.offset;
+        let d = to - start;
+        let length = d.length();
+        if !(length > 0.0 && length.is_finite()) {
+            return false;
+        }
+        self.surface
+            .bvh()
+            .any_hit(start, d / length, 0.0, length, Facing::Both)
+    }
+}
+
+impl ProbeSurface for MeshGeometry {
+    fn segment_hits(&self, a: Vec3, b: Vec3, hits: &mut HitBuffer) {
         let ab = b - a;
         let length = ab.length();
         if !(length > 0.0 && length.is_finite() && a.is_finite()) {
@@ -164,7 +176,8 @@ impl Geometry for MeshGeometry {
         let direction = ab / length;
         // One traversal for all crossings, then the order and merging of the repeated
         // closest-hit queries this replaces: nearest first, each next crossing at least
-        // `offset` beyond the last one kept.
+        // `offset` beyond the last one pushed. Pushed in increasing distance, so the
+        // buffer keeps the first MAX_PROBE_HITS of them.
         let mut all = Vec::new();
         self.surface
             .bvh()
@@ -172,9 +185,6 @@ impl Geometry for MeshGeometry {
         all.sort_by(|p, q| p.t.total_cmp(&q.t).then(p.triangle.cmp(&q.triangle)));
         let mut t_min = 0.0_f32;
         for h in all {
-            if hits.len() >= MAX_PROBE_HITS {
-                break;
-            }
             if h.t < t_min {
                 continue;
             }
@@ -189,18 +199,6 @@ impl Geometry for MeshGeometry {
             }
             t_min = next;
         }
-    }
-
-    fn occluded(&self, from: Vec3, normal: Vec3, to: Vec3) -> bool {
-        let start = from + normal * self.offset;
-        let d = to - start;
-        let length = d.length();
-        if !(length > 0.0 && length.is_finite()) {
-            return false;
-        }
-        self.surface
-            .bvh()
-            .any_hit(start, d / length, 0.0, length, Facing::Both)
     }
 }
 
@@ -292,8 +290,8 @@ mod tests {
             let a = b.min + b.extent() * t;
             let d = unit(&mut rng);
             let length = b.diagonal() * unit_f32(&mut rng);
-            let mut probe = Vec::new();
-            geometry.probe(a, a + d * length, &mut probe);
+            let mut probe = HitBuffer::new();
+            geometry.segment_hits(a, a + d * length, &mut probe);
             let direction = ((a + d * length) - a) / ((a + d * length) - a).length();
             let span = ((a + d * length) - a).length();
             let mut repeated = Vec::new();
@@ -303,6 +301,7 @@ mod tests {
                 t_min = h.t + geometry.offset;
             }
             let probed: Vec<_> = probe
+                .hits()
                 .iter()
                 .map(|p| (p.distance, p.point, p.normal))
                 .collect();

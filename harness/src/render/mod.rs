@@ -1,13 +1,14 @@
 //! The renderer: pure Monte Carlo, hybrid and Jensen images of a medium under point and
 //! directional lights (method §5–7), over any [`Geometry`].
 //!
-//! * [`geometry`]: the [`Geometry`] trait (the kernel's `Surface` plus camera-ray, probe
+//! * [`geometry`]: the [`Geometry`] trait (the kernel's `ProbeSurface` plus camera-ray
 //!   and self-shadow queries), its analytic implementations, and [`SceneSurface`];
 //! * [`camera`], [`light`], [`connection`], [`roulette`], [`material`]: cameras, lights
 //!   and occluders, the shared straight-line light connection and its shadow-ray
 //!   roulette, media per RGB channel and Jensen's presets;
-//! * [`incidence`]: the incidence-point sampler of method §7;
-//! * [`integrator`]: the per-sample estimators;
+//! * [`integrator`]: the per-sample estimators (the incidence-point sampler of method §7
+//!   and the hybrid's hand-off are the kernel's: `sss_kernel::incidence`,
+//!   `sss_kernel::walk::ProbeHandoff`);
 //! * [`film`]: exact per-pixel sums, passes, streams ([`film`] states the determinism
 //!   rule);
 //! * [`profile`]: profiles of an image averaged along one axis (E3, E4);
@@ -26,7 +27,6 @@ pub mod camera;
 pub mod connection;
 pub mod film;
 pub mod geometry;
-pub mod incidence;
 pub mod integrator;
 pub mod light;
 pub mod material;

@@ -10,8 +10,9 @@ use std::time::{Duration, Instant};
 use indicatif::ProgressBar;
 use rayon::prelude::*;
 
+use sss_kernel::incidence::IncidenceSampler;
+
 use super::film::{pass_count, pass_samples, Film, FoldError};
-use super::incidence::IncidenceSampler;
 use super::integrator;
 use super::scene::Scene;
 use crate::parallel::Pool;
