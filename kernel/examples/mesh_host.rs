@@ -18,7 +18,8 @@
 //!   `walk::ProbeHandoff` and `incidence::IncidenceSampler` doing the hybrid's
 //!   hand-off on the mesh (method §6.11, §7).
 
-#![allow(clippy::disallowed_methods)] // the host is std code; the libm rule binds the kernel
+// The host is std code; the libm rule binds the kernel.
+#![allow(clippy::disallowed_methods)]
 // NaN handling is deliberate: `!(x > 0.0)` is true for NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
