@@ -251,6 +251,14 @@ impl<'de> Deserialize<'de> for Method {
     }
 }
 
+/// clap: a parser for an option that takes one of `accepted` (their names, with help, and
+/// `hybrid` too where the hybrid with the default placement is accepted).
+#[must_use]
+pub fn parser(accepted: &'static [Method]) -> impl TypedValueParser<Value = Method> {
+    PossibleValuesParser::new(accepted.iter().filter_map(ValueEnum::to_possible_value))
+        .try_map(|name| name.parse::<Method>())
+}
+
 /// The placement named `name` (`paper` or `nearest`).
 ///
 /// # Errors

@@ -21,7 +21,7 @@ use clap::Args;
 use serde::Serialize;
 
 use super::{check_threads, CliError};
-use crate::method::{placement_parser, Method, Placement, SingleScatter};
+use crate::method::{self, placement_parser, Method, Placement, SingleScatter};
 use crate::output::compare::{compare, write_comparison_png, Comparison};
 use crate::output::exr::{read_exr, write_exr};
 use crate::output::image::{auto_exposure, write_png, write_scalar_png, RgbImage};
@@ -53,7 +53,7 @@ pub struct RenderArgs {
     #[arg(long, value_name = "FILE", required_unless_present = "partial")]
     pub out: Option<PathBuf>,
     /// The subsurface method (default: the scene's, else hybrid).
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = method::parser(&RENDER_METHODS))]
     pub method: Option<Method>,
     /// The hybrid's source placement (default: the method's or the scene's, else paper).
     #[arg(long, value_parser = placement_parser())]

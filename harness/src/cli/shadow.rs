@@ -11,7 +11,7 @@ use super::{at_least_one, check_ratio, check_threads, narrow, CliError};
 use crate::experiment::events::ratio_medium;
 use crate::experiment::profiles::{profiles_csv, write_images, MethodReport, ProfilePlan};
 use crate::experiment::shadow::{self, shadow_scene, ShadowPlan, SHADOW_DEFAULT, SHADOW_METHODS};
-use crate::method::Method;
+use crate::method::{self, Method};
 use crate::output::{plot, write_atomic};
 use crate::parallel::Pool;
 
@@ -48,7 +48,7 @@ pub struct ExperimentArgs {
     pub eta: f64,
     /// Methods, comma-separated (default: mc, hybrid-paper, hybrid-nearest, jensen, and
     /// for `sss shadow` also jensen-at-entry).
-    #[arg(long, value_enum, value_delimiter = ',')]
+    #[arg(long, value_parser = method::parser(&RENDER_METHODS), value_delimiter = ',')]
     pub methods: Option<Vec<Method>>,
     /// Profile bins (columns are pooled; at least the column count keeps every column).
     #[arg(long, default_value_t = 32, allow_negative_numbers = true)]
