@@ -106,19 +106,37 @@ fn ensure_font() -> Result<(), String> {
     }
 }
 
-/// Writes `figure` to `path` (PNG or SVG by extension), creating its directory.
+/// Writes `figure` to `path` (PNG or SVG by extension), creating its directory, atomically
+/// ([`super::write_atomic`]).
 ///
 /// # Errors
 /// A one-line message: a bad extension, an unwritable file, or a drawing failure.
 pub fn save(path: &Path, figure: &Figure) -> Result<(), OutputError> {
     let format = format_of(path)?;
     ensure_font().map_err(OutputError::Write)?;
-    super::create_parent(path)?;
-    let result = match format {
-        Format::Png => draw(BitMapBackend::new(path, SIZE).into_drawing_area(), figure),
-        Format::Svg => draw(SVGBackend::new(path, SIZE).into_drawing_area(), figure),
-    };
-    result.map_err(|e| OutputError::Write(format!("cannot draw {}: {e}", path.display())))
+    let failed = |e: String| OutputError::Write(format!("cannot draw {}: {e}", path.display()));
+    // Drawn in memory and written atomically (a temporary name, then renamed), so a
+    // crash or a full disk never leaves a half-written plot under its name.
+    match format {
+        Format::Png => {
+            let mut rgb = vec![0_u8; SIZE.0 as usize * SIZE.1 as usize * 3];
+            draw(
+                BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area(),
+                figure,
+            )
+            .map_err(failed)?;
+            super::image::write_png_bytes(path, SIZE.0, SIZE.1, rgb)
+        }
+        Format::Svg => {
+            let mut svg = String::new();
+            draw(
+                SVGBackend::with_string(&mut svg, SIZE).into_drawing_area(),
+                figure,
+            )
+            .map_err(failed)?;
+            super::write_atomic(path, svg.as_bytes())
+        }
+    }
 }
 
 /// The range of the kept coordinates, padded (multiplicatively on a log axis).
