@@ -17,7 +17,7 @@
 
 // The ABI version of the header this library was built from: `major << 16 | minor`
 // (see [`sss_abi_version`]).
-#define SSS_ABI_VERSION (1 << 16)
+#define SSS_ABI_VERSION ((1 << 16) | 1)
 
 // [`SssRadiusSample::term`]: the real source.
 #define SSS_TERM_REAL 0
@@ -41,6 +41,13 @@
 // incidence point sampled exactly from the source's corrected dipole on the plane through
 // its centre, lit by the `irradiance` callback.
 #define SSS_HANDOFF_PLANAR 1
+
+// [`SssEyeCallbacks::handoff`]: the kernel's hand-off on any surface
+// (`walk::ProbeHandoff`): the incidence point sampled on the actual surface around the
+// source by the incidence sampler of method §7, through the `segment_hits` callback (or,
+// on a built-in surface with `segment_hits` NULL, the kernel's own probes), lit by the
+// `irradiance` callback. Since ABI 1.1.
+#define SSS_HANDOFF_PROBE 2
 
 #if defined(SSS_GOLDEN)
 // The length of [`SssGoldenPart::name`], its NUL included.
@@ -82,6 +89,11 @@
 
 // [`SssMediumError::parameter`]: the F_dr variant (`value` is the code given).
 #define SSS_PARAMETER_DIFFUSE_FRESNEL 5
+
+// The most crossings a hit list keeps for one probe segment (the kernel's
+// `geometry::MAX_PROBE_HITS`): the nearest to the segment's start, whatever order they
+// are pushed in.
+#define SSS_MAX_PROBE_HITS 64
 
 // [`SssSurface::kind`]: the host's geometry, through the callbacks.
 #define SSS_SURFACE_CALLBACKS 0
@@ -134,6 +146,12 @@
 
 // [`SssWalkSummary::outcome`]: reached the event bound.
 #define SSS_OUTCOME_TRUNCATED 5
+
+// The crossings of one probe segment, as the host's `segment_hits` callback reports them
+// with [`sss_hit_list_push`] and may read them back ([`sss_hit_list_len`],
+// [`sss_hit_list_get`], [`sss_hit_list_dropped`]). Owned by the library, valid during
+// the callback only; its layout is not part of the ABI.
+typedef struct SssHitList SssHitList;
 
 // The result of an entry point: [`SSS_OK`] or one of the `SSS_ERR_*` codes.
 typedef int32_t SssStatus;
@@ -327,6 +345,12 @@ typedef int32_t (*SssSampleLightFn)(void *user, struct SssVec3 point, struct Sss
 // area that crosses the surface into the medium there (finite, ≥ 0).
 typedef float (*SssIrradianceFn)(void *user, struct SssVec3 point, struct SssVec3 normal);
 
+// Reports every crossing of the segment from `a` to `b` with the surface by calling
+// `sss_hit_list_push(hits, crossing)` once per crossing, in any order: the crossing
+// point, its outward unit normal, and `distance` = its parameter along the segment from
+// `a` in length units (0 ≤ distance ≤ ‖b − a‖). The list is empty on entry.
+typedef void (*SssSegmentHitsFn)(void *user, struct SssVec3 a, struct SssVec3 b, struct SssHitList *hits);
+
 // The host side of an eye walk: the light connection and the hybrid hand-off.
 //
 // `size` must be `sizeof(SssEyeCallbacks)` as the caller's header declares it. The table
@@ -336,22 +360,29 @@ typedef float (*SssIrradianceFn)(void *user, struct SssVec3 point, struct SssVec
 // later one; a `size` this library does not know is `SSS_ERR_SIZE`, so a table from a
 // newer header is refused rather than half-read.
 //
+// Two sizes are accepted: the ABI 1.0 table, which ends at `irradiance`, and this one.
+//
 // `sample_light` may be NULL (no next-event estimation: `directional` stays 0);
-// `irradiance` is required by `SSS_HANDOFF_PLANAR`. Answers are checked: a return code
+// `irradiance` is required by `SSS_HANDOFF_PLANAR` and `SSS_HANDOFF_PROBE`;
+// `segment_hits` by `SSS_HANDOFF_PROBE` on an `SSS_SURFACE_CALLBACKS` surface (which
+// then also needs `ball_is_free`, as every hybrid walk does). A crossing pushed outside
+// the contract of `sss_hit_list_push` is refused and counted as a callback fault. Answers are checked: a return code
 // other than 0 or 1, a sample whose direction is not unit or whose value is NaN, infinite
 // or negative, or an output left unwritten, is a callback fault and means no light; an
 // irradiance that is NaN, infinite or negative is a fault and means 0.
 typedef struct SssEyeCallbacks {
     // `sizeof(SssEyeCallbacks)`.
     uint32_t size;
-    // `SSS_HANDOFF_NONE` or `SSS_HANDOFF_PLANAR`.
+    // `SSS_HANDOFF_NONE`, `SSS_HANDOFF_PLANAR` or `SSS_HANDOFF_PROBE`.
     uint32_t handoff;
     // Passed to every callback as is.
     void *user;
     // The light connection (NULL: none).
     SssSampleLightFn sample_light;
-    // The irradiance of the planar hand-off.
+    // The irradiance of the planar and probe hand-offs.
     SssIrradianceFn irradiance;
+    // The probe segments of the probe hand-off (ABI 1.1).
+    SssSegmentHitsFn segment_hits;
 } SssEyeCallbacks;
 
 // The path left the medium at `point` with outside direction `direction` and `weight`.
@@ -790,6 +821,42 @@ SssStatus sss_medium_derived(const struct SssMedium *medium, struct SssMediumDer
 // `error` is NULL or readable as an `SssMediumError`; `buf` is NULL or writable for `len`
 // bytes.
 size_t sss_medium_error_message(const struct SssMediumError *error, char *buf, size_t len);
+
+// Adds one crossing to the hit list of the probe being answered.
+//
+// The list keeps the `SSS_MAX_PROBE_HITS` crossings nearest to the segment's start, in
+// distance order, and counts the others as dropped (`SSS_OK` all the same). A crossing
+// whose point is not finite, whose normal is not unit (`SSS_UNIT_TOLERANCE`) or whose
+// distance is NaN, infinite or outside [0, ‖b − a‖] (beyond a rounding slack of
+// 1e-4 · (1 + ‖b − a‖)) is refused with `SSS_ERR_DOMAIN` and counted as a callback fault
+// of the walk; a NULL list is `SSS_ERR_NULL`.
+//
+// # Safety
+// `hits` is NULL or the list passed to the running `segment_hits` callback.
+SssStatus sss_hit_list_push(struct SssHitList *hits, struct SssSurfacePoint hit);
+
+// How many crossings the hit list keeps (at most `SSS_MAX_PROBE_HITS`); 0 for NULL.
+//
+// # Safety
+// `hits` is NULL or the list passed to the running `segment_hits` callback.
+uint32_t sss_hit_list_len(const struct SssHitList *hits);
+
+// How many crossings the hit list dropped past its capacity; 0 for NULL.
+//
+// # Safety
+// `hits` is NULL or the list passed to the running `segment_hits` callback.
+uint32_t sss_hit_list_dropped(const struct SssHitList *hits);
+
+// Writes the kept crossing `index` (0 = nearest to the segment's start) to `*out`:
+// `SSS_OK`, `SSS_ERR_NULL` for a NULL list or output, `SSS_ERR_DOMAIN` for an index
+// ≥ [`sss_hit_list_len`].
+//
+// # Safety
+// `hits` is NULL or the list passed to the running `segment_hits` callback; `out` is
+// NULL or writable.
+SssStatus sss_hit_list_get(const struct SssHitList *hits,
+                           uint32_t index,
+                           struct SssSurfacePoint *out);
 
 // A static, NUL-terminated, one-line description of `status` (never NULL; an unknown
 // code gives "unknown status code").

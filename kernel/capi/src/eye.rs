@@ -7,16 +7,19 @@ use core::ffi::c_void;
 use rand_core::Rng;
 use sss_kernel::dipole::Dipole;
 use sss_kernel::hybrid::{IsotropicSource, SourcePlacement};
+use sss_kernel::incidence::IncidenceSampler;
 use sss_kernel::walk::{
     eye_walk, Connection, EyeSummary, Handoff, Irradiance, LightSample, Method, PlanarHandoff,
+    ProbeHandoff,
 };
 use sss_kernel::Vec3;
 
 use crate::medium::SssMedium;
+use crate::probe::{ProbeView, SssSegmentHitsFn};
 use crate::ptr;
 use crate::status::{SssStatus, SSS_ERR_DOMAIN, SSS_ERR_NULL, SSS_ERR_SIZE, SSS_OK};
 use crate::stream::{SharedStream, SssStream};
-use crate::surface::{fault, SssSurface};
+use crate::surface::{fault, AnySurface, SssSurface};
 use crate::types::SssVec3;
 use crate::walk::{
     read_inputs, walk_status, SssPathStart, SssTally, SssWalkConfig, SssWalkSummary, WalkInputs,
@@ -58,6 +61,12 @@ pub const SSS_HANDOFF_NONE: u32 = 0;
 /// incidence point sampled exactly from the source's corrected dipole on the plane through
 /// its centre, lit by the `irradiance` callback.
 pub const SSS_HANDOFF_PLANAR: u32 = 1;
+/// [`SssEyeCallbacks::handoff`]: the kernel's hand-off on any surface
+/// (`walk::ProbeHandoff`): the incidence point sampled on the actual surface around the
+/// source by the incidence sampler of method §7, through the `segment_hits` callback (or,
+/// on a built-in surface with `segment_hits` NULL, the kernel's own probes), lit by the
+/// `irradiance` callback. Since ABI 1.1.
+pub const SSS_HANDOFF_PROBE: u32 = 2;
 
 /// The host side of an eye walk: the light connection and the hybrid hand-off.
 ///
@@ -68,8 +77,13 @@ pub const SSS_HANDOFF_PLANAR: u32 = 1;
 /// later one; a `size` this library does not know is `SSS_ERR_SIZE`, so a table from a
 /// newer header is refused rather than half-read.
 ///
+/// Two sizes are accepted: the ABI 1.0 table, which ends at `irradiance`, and this one.
+///
 /// `sample_light` may be NULL (no next-event estimation: `directional` stays 0);
-/// `irradiance` is required by `SSS_HANDOFF_PLANAR`. Answers are checked: a return code
+/// `irradiance` is required by `SSS_HANDOFF_PLANAR` and `SSS_HANDOFF_PROBE`;
+/// `segment_hits` by `SSS_HANDOFF_PROBE` on an `SSS_SURFACE_CALLBACKS` surface (which
+/// then also needs `ball_is_free`, as every hybrid walk does). A crossing pushed outside
+/// the contract of `sss_hit_list_push` is refused and counted as a callback fault. Answers are checked: a return code
 /// other than 0 or 1, a sample whose direction is not unit or whose value is NaN, infinite
 /// or negative, or an output left unwritten, is a callback fault and means no light; an
 /// irradiance that is NaN, infinite or negative is a fault and means 0.
@@ -78,14 +92,61 @@ pub const SSS_HANDOFF_PLANAR: u32 = 1;
 pub struct SssEyeCallbacks {
     /// `sizeof(SssEyeCallbacks)`.
     pub size: u32,
-    /// `SSS_HANDOFF_NONE` or `SSS_HANDOFF_PLANAR`.
+    /// `SSS_HANDOFF_NONE`, `SSS_HANDOFF_PLANAR` or `SSS_HANDOFF_PROBE`.
     pub handoff: u32,
     /// Passed to every callback as is.
     pub user: *mut c_void,
     /// The light connection (NULL: none).
     pub sample_light: SssSampleLightFn,
-    /// The irradiance of the planar hand-off.
+    /// The irradiance of the planar and probe hand-offs.
     pub irradiance: SssIrradianceFn,
+    /// The probe segments of the probe hand-off (ABI 1.1).
+    pub segment_hits: SssSegmentHitsFn,
+}
+
+/// The eye-callback table of ABI 1.0, which ends at `irradiance`.
+#[repr(C)]
+#[derive(Clone, Copy)]
+struct EyeCallbacksV0 {
+    size: u32,
+    handoff: u32,
+    user: *mut c_void,
+    sample_light: SssSampleLightFn,
+    irradiance: SssIrradianceFn,
+}
+
+/// The caller's eye-callback table, read as far as its `size` says: `None` for NULL or
+/// misaligned, `Err(SSS_ERR_SIZE)` for a size no published header declared.
+///
+/// # Safety
+/// `eye` is NULL or points to a readable table of at least `eye->size` bytes (contract).
+unsafe fn read_eye(eye: *const SssEyeCallbacks) -> Option<Result<SssEyeCallbacks, SssStatus>> {
+    // SAFETY: every table starts with its `u32` size, and `eye` is aligned for the whole
+    // table if `ptr::read` accepts it below; the caller's contract makes it readable.
+    let size = unsafe { ptr::read(eye.cast::<u32>()) }?;
+    if !ptr::usable(eye) {
+        return None;
+    }
+    Some(
+        if size as usize == core::mem::size_of::<SssEyeCallbacks>() {
+            // SAFETY: usable (checked), readable as the whole table (its size says so).
+            Ok(unsafe { eye.read() })
+        } else if size as usize == core::mem::size_of::<EyeCallbacksV0>() {
+            // SAFETY: usable (checked; `EyeCallbacksV0` has the same alignment), readable as
+            // the 1.0 table (its size says so).
+            let v0 = unsafe { eye.cast::<EyeCallbacksV0>().read() };
+            Ok(SssEyeCallbacks {
+                size: v0.size,
+                handoff: v0.handoff,
+                user: v0.user,
+                sample_light: v0.sample_light,
+                irradiance: v0.irradiance,
+                segment_hits: None,
+            })
+        } else {
+            Err(SSS_ERR_SIZE)
+        },
+    )
 }
 
 /// What an eye walk found (the kernel's `EyeSummary`).
@@ -163,6 +224,7 @@ impl Irradiance for CIrradiance<'_> {
 enum CHandoff<'a> {
     None,
     Planar(PlanarHandoff<'a, CIrradiance<'a>>),
+    Probe(ProbeHandoff<'a, ProbeView<'a>, CIrradiance<'a>>),
 }
 
 impl Handoff for CHandoff<'_> {
@@ -171,6 +233,7 @@ impl Handoff for CHandoff<'_> {
             // What the kernel's `()` hand-off does: nothing, no draw.
             Self::None => 0.0,
             Self::Planar(h) => h.uniform_diffuse(source, rng),
+            Self::Probe(h) => h.uniform_diffuse(source, rng),
         }
     }
 }
@@ -210,21 +273,21 @@ pub unsafe extern "C" fn sss_eye_walk(
         Ok(inputs) => inputs,
         Err(status) => return status,
     };
-    // SAFETY: `eye` is NULL or readable (contract).
-    let Some(callbacks) = (unsafe { ptr::read(eye) }) else {
-        return SSS_ERR_NULL;
+    // SAFETY: `eye` is NULL or readable as far as its size says (contract).
+    let callbacks = match unsafe { read_eye(eye) } {
+        None => return SSS_ERR_NULL,
+        Some(Err(status)) => return status,
+        Some(Ok(callbacks)) => callbacks,
     };
-    if callbacks.size as usize != core::mem::size_of::<SssEyeCallbacks>() {
-        return SSS_ERR_SIZE;
-    }
-    let planar = match callbacks.handoff {
+    let lit = match callbacks.handoff {
         SSS_HANDOFF_NONE => None,
-        SSS_HANDOFF_PLANAR => match callbacks.irradiance {
+        SSS_HANDOFF_PLANAR | SSS_HANDOFF_PROBE => match callbacks.irradiance {
             Some(f) => Some(f),
             None => return SSS_ERR_NULL,
         },
         _ => return SSS_ERR_DOMAIN,
     };
+    let probe = callbacks.handoff == SSS_HANDOFF_PROBE;
     let WalkInputs {
         medium,
         surface,
@@ -240,17 +303,39 @@ pub unsafe extern "C" fn sss_eye_walk(
         Ok(s) => s,
         Err(status) => return status,
     };
+    if probe && callbacks.segment_hits.is_none() && matches!(surface, AnySurface::Callbacks(_)) {
+        return SSS_ERR_NULL;
+    }
     let dipole = Dipole::new(&medium);
-    let mut handoff = match planar {
+    let view = ProbeView {
+        surface: &surface,
+        user: callbacks.user,
+        segment_hits: callbacks.segment_hits,
+        faults: &faults,
+    };
+    let mut sampler = IncidenceSampler::new();
+    let mut handoff = match lit {
         None => CHandoff::None,
-        Some(irradiance) => CHandoff::Planar(PlanarHandoff {
-            dipole: &dipole,
-            irradiance: CIrradiance {
+        Some(irradiance) => {
+            let irradiance = CIrradiance {
                 user: callbacks.user,
                 irradiance,
                 faults: &faults,
-            },
-        }),
+            };
+            if probe {
+                CHandoff::Probe(ProbeHandoff {
+                    surface: &view,
+                    dipole: &dipole,
+                    irradiance,
+                    sampler: &mut sampler,
+                })
+            } else {
+                CHandoff::Planar(PlanarHandoff {
+                    dipole: &dipole,
+                    irradiance,
+                })
+            }
+        }
     };
     // SAFETY: `stream` was read by `read_inputs`, so it is non-null and aligned; readable
     // and writable for the call (contract); this function holds no reference to it.

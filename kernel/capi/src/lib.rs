@@ -82,6 +82,7 @@ mod eye;
 #[cfg(feature = "golden")]
 mod golden;
 mod medium;
+mod probe;
 mod ptr;
 mod status;
 mod stream;
@@ -94,6 +95,7 @@ pub use eye::*;
 #[cfg(feature = "golden")]
 pub use golden::*;
 pub use medium::*;
+pub use probe::*;
 pub use status::*;
 pub use stream::*;
 pub use surface::*;
@@ -102,7 +104,7 @@ pub use walk::*;
 
 /// The ABI version of the header this library was built from: `major << 16 | minor`
 /// (see [`sss_abi_version`]).
-pub const SSS_ABI_VERSION: u32 = 1 << 16;
+pub const SSS_ABI_VERSION: u32 = 1 << 16 | 1;
 
 /// The ABI version of the library, [`SSS_ABI_VERSION`]: `major << 16 | minor`.
 ///

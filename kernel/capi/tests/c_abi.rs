@@ -15,12 +15,13 @@ use sss_kernel::dipole::{Dipole, DipolePair, DipoleTerm, RadiusSample};
 use sss_kernel::flight::transmittance;
 use sss_kernel::frame::unit_or_z;
 use sss_kernel::fresnel::fresnel_transmittance;
-use sss_kernel::geometry::{HalfSpace, Slab, Surface, SurfacePoint};
+use sss_kernel::geometry::{HalfSpace, ProbeSurface, Slab, SurfacePoint};
 use sss_kernel::hybrid::{rda, IsotropicSource, SourcePlacement};
+use sss_kernel::incidence::IncidenceSampler;
 use sss_kernel::rng::{self, unit_f32, unit_f64};
 use sss_kernel::walk::{
     eye_walk, photon_walk, refract_in, Absorption, Connection, Irradiance, LightSample, Method,
-    Outcome, PathStart, PlanarHandoff, Tally, WalkConfig, WalkSummary,
+    Outcome, PathStart, PlanarHandoff, ProbeHandoff, Tally, WalkConfig, WalkSummary,
 };
 use sss_kernel::{DiffuseFresnel, Medium, Rng, Vec3};
 
@@ -426,7 +427,7 @@ fn walk_block(header: &str) -> Vec<String> {
     let m = medium(t[6]);
     let (seed, index) = (u64_of(t[7]), u64_of(t[8]));
     let incident = unit_or_z(INCIDENT[t[9].parse::<usize>().unwrap()]);
-    let planar = t[10] == "1";
+    let handoff = t[10].parse::<u32>().unwrap();
     let r = refract_in(incident, Vec3::Z, m.eta());
     let start = PathStart {
         entry: SurfacePoint {
@@ -446,13 +447,13 @@ fn walk_block(header: &str) -> Vec<String> {
             &config,
             &start,
             eye,
-            planar,
+            handoff,
             seed,
             index,
         );
     } else {
         run_walk(
-            &log, &HalfSpace, m, &config, &start, eye, planar, seed, index,
+            &log, &HalfSpace, m, &config, &start, eye, handoff, seed, index,
         );
     }
     log.borrow_mut().push("end".to_string());
@@ -460,14 +461,14 @@ fn walk_block(header: &str) -> Vec<String> {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn run_walk<S: Surface>(
+fn run_walk<S: ProbeSurface>(
     log: &Log,
     surface: &S,
     m: &Medium,
     config: &WalkConfig,
     start: &PathStart,
     eye: bool,
-    planar: bool,
+    handoff: u32,
     seed: u64,
     index: u64,
 ) {
@@ -484,7 +485,18 @@ fn run_walk<S: Surface>(
         log,
     };
     let dipole = Dipole::new(m);
-    let s = if planar {
+    let s = if handoff == 2 {
+        let mut sampler = IncidenceSampler::new();
+        let mut probe = ProbeHandoff {
+            surface,
+            dipole: &dipole,
+            irradiance: light,
+            sampler: &mut sampler,
+        };
+        eye_walk(
+            m, surface, config, start, &mut light, &mut probe, &mut tally, &mut rng,
+        )
+    } else if handoff == 1 {
         let mut handoff = PlanarHandoff {
             dipole: &dipole,
             irradiance: light,
@@ -575,6 +587,18 @@ fn eye_walks_through_c_callbacks_give_the_kernels_bits() {
     check_walks(true);
     let text = output();
     assert!(text.contains("\nirradiance "), "no planar hand-off");
+    let probe_diffuse = walk_blocks()
+        .iter()
+        .filter(|b| b[0].ends_with(" 2"))
+        .filter(|b| {
+            b.iter()
+                .any(|l| l.starts_with("eye ") && !l.ends_with(" 0000000000000000"))
+        })
+        .count();
+    assert!(
+        probe_diffuse > 10,
+        "{probe_diffuse} probe hand-offs with light"
+    );
     assert!(text.contains("\nlight "), "no light connection");
 }
 

@@ -139,7 +139,7 @@ fn value_types_have_fixed_layouts() {
         3 * 4 + 4 * p + if p == 8 { 4 } else { 0 }
     );
     assert_eq!(size_of::<SssTally>(), p + 6 * p);
-    assert_eq!(size_of::<SssEyeCallbacks>(), 8 + 3 * p);
+    assert_eq!(size_of::<SssEyeCallbacks>(), 8 + 4 * p);
 }
 
 fn medium() -> SssMedium {

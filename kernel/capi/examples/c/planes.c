@@ -29,6 +29,33 @@ static int exit_distance(const Plane *p, SssVec3 o, SssVec3 d, float *t) {
 
 static const Plane TOP = {{0.0f, 0.0f, 1.0f}, 0.0f};
 
+/* Every crossing of the segment a->b with the faces of a convex intersection of planes,
+ * as the kernel's convex_segment_hits computes it: a proper crossing of one face plane,
+ * snapped onto it, where the point is inside every other plane to a rounding tolerance. */
+static void convex_segment_hits(const Plane *planes, int count, SssVec3 a, SssVec3 b,
+                                SssHitList *hits) {
+    SssVec3 ab = {b.x - a.x, b.y - a.y, b.z - a.z};
+    float length = sqrtf(dot(ab, ab));
+    if (!(length > 0.0f && isfinite(length))) return;
+    SssVec3 direction = {ab.x / length, ab.y / length, ab.z / length};
+    float m = fmaxf(fabsf(a.x), fmaxf(fabsf(a.y), fabsf(a.z)));
+    float tolerance = 1e-5f * (1.0f + m + length);
+    for (int i = 0; i < count; i++) {
+        float da = -depth(&planes[i], a), db = -depth(&planes[i], b);
+        if ((da > 0.0f && db > 0.0f) || (da < 0.0f && db < 0.0f) || da == db) continue;
+        float s = da / (da - db);
+        SssVec3 x = {a.x + ab.x * s, a.y + ab.y * s, a.z + ab.z * s};
+        SssSurfacePoint hit = project(&planes[i], x);
+        int inside = 1;
+        for (int j = 0; j < count; j++)
+            if (j != i && !(-depth(&planes[j], hit.point) <= tolerance)) inside = 0;
+        if (!inside) continue;
+        SssVec3 from_a = {hit.point.x - a.x, hit.point.y - a.y, hit.point.z - a.z};
+        hit.distance = dot(from_a, direction);
+        sss_hit_list_push(hits, hit);
+    }
+}
+
 /* The half-space: the plane z = 0 specialised as the kernel specialises it. */
 static int32_t half_space_intersect(void *user, SssVec3 o, SssVec3 d, float t_max,
                                     SssSurfacePoint *hit) {
@@ -53,6 +80,11 @@ static int32_t half_space_ball_is_free(void *user, SssVec3 p, float radius) {
 static void half_space_closest_point(void *user, SssVec3 p, SssSurfacePoint *out) {
     (void)user;
     *out = project(&TOP, p);
+}
+
+void half_space_segment_hits(void *user, SssVec3 a, SssVec3 b, SssHitList *hits) {
+    (void)user;
+    convex_segment_hits(&TOP, 1, a, b, hits);
 }
 
 SssSurface half_space_surface(void) {
@@ -96,6 +128,11 @@ static void slab_closest_point(void *user, SssVec3 p, SssSurfacePoint *out) {
     SssSurfacePoint best = project(&slab->planes[0], p);
     SssSurfacePoint other = project(&slab->planes[1], p);
     *out = other.distance < best.distance ? other : best;
+}
+
+void slab_segment_hits(void *user, SssVec3 a, SssVec3 b, SssHitList *hits) {
+    const CSlab *slab = user;
+    convex_segment_hits(slab->planes, 2, a, b, hits);
 }
 
 SssSurface slab_surface(CSlab *slab, float thickness) {

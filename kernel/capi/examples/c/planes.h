@@ -27,4 +27,9 @@ SssSurface half_space_surface(void);
 /* A slab of the given thickness (finite, > 0), stored in *slab, whose callbacks read it. */
 SssSurface slab_surface(CSlab *slab, float thickness);
 
+/* The probe segments of the half-space and of a slab (user: the CSlab), for the probe
+ * hand-off (SssEyeCallbacks.segment_hits). */
+void half_space_segment_hits(void *user, SssVec3 a, SssVec3 b, SssHitList *hits);
+void slab_segment_hits(void *user, SssVec3 a, SssVec3 b, SssHitList *hits);
+
 #endif

@@ -316,6 +316,21 @@ static float irradiance(void *user, SssVec3 p, SssVec3 n) {
     return e;
 }
 
+/* The eye callbacks' user: the light first (sample_light and irradiance read it), then
+ * the surface the probe hand-off's segments cross (NULL: the half-space). */
+typedef struct EyeUser {
+    Light light;
+    CSlab *slab;
+} EyeUser;
+
+static void segment_hits(void *user, SssVec3 a, SssVec3 b, SssHitList *hits) {
+    const EyeUser *eye = user;
+    if (eye->slab)
+        slab_segment_hits(eye->slab, a, b, hits);
+    else
+        half_space_segment_hits(0, a, b, hits);
+}
+
 static void summary_lines(const SssWalkSummary *s, SssStream *rng) {
     const SssLedger *l = &s->ledger;
     line("summary %" PRIu32 " %" PRIu32 " %" PRIu32 " %" PRIu32 " %016" PRIx64 " %016" PRIx64
@@ -354,8 +369,8 @@ static void walk(int eye, float thickness, uint32_t method, uint32_t absorption,
         ok(sss_medium_derived(&media[m], &d), "derived");
         float ft;
         ok(sss_fresnel_transmittance(media[m].eta, 1.0f, &ft), "fresnel");
-        Light light = {d.sigma_t, 2.0f * ft};
-        SssEyeCallbacks cb = {sizeof cb, handoff, &light, sample_light, irradiance};
+        EyeUser user = {{d.sigma_t, 2.0f * ft}, thickness > 0.0f ? &slab : 0};
+        SssEyeCallbacks cb = {sizeof cb, handoff, &user, sample_light, irradiance, segment_hits};
         SssEyeSummary s;
         ok(sss_eye_walk(&media[m], &surface, &config, &start, &cb, &tally, &rng, &s), "eye");
         line("eye %016" PRIx64 " %016" PRIx64, b64(s.directional), b64(s.diffuse));
@@ -383,6 +398,9 @@ static void walks(void) {
                 }
                 walk(1, thicknesses[t], methods[k], SSS_ABSORPTION_IMPLICIT, 100000, m, seed, 99,
                      0, SSS_HANDOFF_NONE);
+                for (uint64_t i = 0; i < 12; i++)
+                    walk(1, thicknesses[t], methods[k], SSS_ABSORPTION_IMPLICIT, 100000, m, seed,
+                         200 + i, (int)(i % 5), SSS_HANDOFF_PROBE);
                 walk(0, thicknesses[t], methods[k], SSS_ABSORPTION_IMPLICIT, 4, m, seed, 100, 1,
                      0);
             }
