@@ -358,6 +358,38 @@ fn eye_walk_with_a_bad_handoff() {
 }
 
 #[test]
+fn probe_handoff_without_segment_hits_or_irradiance() {
+    assert_case("walk-probe-without-segment-hits", &[NULL, NULL]);
+}
+
+#[test]
+fn hit_list_through_null_pointers() {
+    assert_case("hit-list-null", &[NULL, NULL, "len 0 dropped 0"]);
+}
+
+#[test]
+fn probe_handoff_through_c_segments_and_the_kernels_own() {
+    let figures = assert_walks("probe-good", false);
+    assert_eq!(figures.len(), 2);
+    assert_eq!(figures[0], figures[1]);
+}
+
+#[test]
+fn eye_table_of_abi_1_0_is_accepted() {
+    let figures = assert_walks("eye-table-of-abi-1-0", false);
+    assert_eq!(figures.len(), 2);
+    assert_eq!(figures[0], figures[1]);
+}
+
+#[test]
+fn segment_hits_pushing_garbage() {
+    // NaN distance, beyond the segment, non-unit normal, infinite point, negative distance.
+    for kind in 1..=5 {
+        assert_walks(&format!("callback-segment-hits-{kind}"), true);
+    }
+}
+
+#[test]
 fn eye_walk_without_its_callback_table() {
     assert_case("walk-eye-null-callbacks", &[NULL]);
 }

@@ -27,6 +27,9 @@ static int exit_distance(const Plane *p, SssVec3 o, SssVec3 d, float *t) {
     return 1;
 }
 
+/* The larger of two finite values. */
+static float max2(float a, float b) { return a > b ? a : b; }
+
 static const Plane TOP = {{0.0f, 0.0f, 1.0f}, 0.0f};
 
 /* Every crossing of the segment a->b with the faces of a convex intersection of planes,
@@ -38,7 +41,7 @@ static void convex_segment_hits(const Plane *planes, int count, SssVec3 a, SssVe
     float length = sqrtf(dot(ab, ab));
     if (!(length > 0.0f && isfinite(length))) return;
     SssVec3 direction = {ab.x / length, ab.y / length, ab.z / length};
-    float m = fmaxf(fabsf(a.x), fmaxf(fabsf(a.y), fabsf(a.z)));
+    float m = max2(fabsf(a.x), max2(fabsf(a.y), fabsf(a.z)));
     float tolerance = 1e-5f * (1.0f + m + length);
     for (int i = 0; i < count; i++) {
         float da = -depth(&planes[i], a), db = -depth(&planes[i], b);

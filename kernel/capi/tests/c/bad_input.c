@@ -6,6 +6,8 @@
  */
 #include <inttypes.h>
 #include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -127,6 +129,26 @@ static void walks(Setup *s, int is_eye, int paths) {
 }
 
 /* ----------------------------------------------------------- garbage callbacks */
+
+/* The half-space's probe crossings, each pushed once as it is and once spoiled as
+ * `garbage_probe` says (1 NaN distance, 2 beyond the segment, 3 non-unit normal,
+ * 4 infinite point, 5 negative distance). */
+static int garbage_probe;
+
+static void bad_segment_hits(void *user, SssVec3 a, SssVec3 b, SssHitList *hits) {
+    half_space_segment_hits(user, a, b, hits);
+    SssSurfacePoint hit;
+    if (sss_hit_list_len(hits) != 1 || sss_hit_list_get(hits, 0, &hit) != SSS_OK) return;
+    switch (garbage_probe) {
+    case 1: hit.distance = NAN; break;
+    case 2: hit.distance += 10.0f * (1.0f + fabsf(hit.distance)); hit.distance += 1e6f; break;
+    case 3: hit.normal.z = 2.0f; break;
+    case 4: hit.point.x = INFINITY; break;
+    default: hit.distance = -1.0f; break;
+    }
+    if (sss_hit_list_push(hits, hit) != SSS_ERR_DOMAIN) printf("accepted a bad crossing\n");
+    if (sss_hit_list_len(hits) != 1) printf("kept a bad crossing\n");
+}
 
 static int garbage;
 
@@ -339,7 +361,7 @@ static int run(const char *c) {
         s.tally.size = sizeof s.tally + 8;
         status(photon(&s));
         s = setup(SSS_METHOD_MONTE_CARLO);
-        s.eye.size = sizeof s.eye - 8;
+        s.eye.size = sizeof s.eye + 8;
         status(eye(&s));
     } else if (!strcmp(c, "walk-unknown-method")) {
         Setup s = setup(SSS_METHOD_MONTE_CARLO);
@@ -391,6 +413,38 @@ static int run(const char *c) {
         status(eye(&s));
         s.eye.size = 0;
         status(eye(&s));
+    } else if (!strcmp(c, "walk-probe-without-segment-hits")) {
+        Setup s = setup(SSS_METHOD_HYBRID_PAPER);
+        s.eye.handoff = SSS_HANDOFF_PROBE;
+        status(eye(&s));
+        s.eye.irradiance = 0;
+        s.eye.segment_hits = half_space_segment_hits;
+        status(eye(&s));
+    } else if (!strcmp(c, "hit-list-null")) {
+        SssSurfacePoint p = {{0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 1.0f}, 0.0f};
+        status(sss_hit_list_push(0, p));
+        status(sss_hit_list_get(0, 0, &p));
+        printf("len %u dropped %u\n", sss_hit_list_len(0), sss_hit_list_dropped(0));
+    } else if (!strcmp(c, "probe-good")) {
+        Setup s = setup(SSS_METHOD_HYBRID_PAPER);
+        s.eye.handoff = SSS_HANDOFF_PROBE;
+        s.eye.segment_hits = half_space_segment_hits;
+        walks(&s, 1, 64);
+        s.surface.kind = SSS_SURFACE_HALF_SPACE;
+        s.eye.segment_hits = 0;
+        walks(&s, 1, 64);
+    } else if (!strcmp(c, "eye-table-of-abi-1-0")) {
+        /* The 1.0 table ends at `irradiance`: the same walks as the full table. */
+        Setup s = setup(SSS_METHOD_HYBRID_PAPER);
+        walks(&s, 1, 64);
+        s.eye.size = (uint32_t)offsetof(SssEyeCallbacks, segment_hits);
+        walks(&s, 1, 64);
+    } else if (!strncmp(c, "callback-segment-hits-", 22)) {
+        Setup s = setup(SSS_METHOD_HYBRID_PAPER);
+        s.eye.handoff = SSS_HANDOFF_PROBE;
+        s.eye.segment_hits = bad_segment_hits;
+        garbage_probe = atoi(c + 22);
+        walks(&s, 1, 64);
     } else if (!strcmp(c, "walk-eye-null-callbacks")) {
         Setup s = setup(SSS_METHOD_MONTE_CARLO);
         SssEyeSummary out;

@@ -94,7 +94,8 @@ pub fn build(name: &str, sources: &[&str], link: Link) -> PathBuf {
             cmd.arg("-L")
                 .arg(&libs)
                 .arg("-lsss_capi")
-                .arg(format!("-Wl,-rpath,{}", libs.display()));
+                .arg(format!("-Wl,-rpath,{}", libs.display()))
+                .arg("-lm");
         }
     }
     let output = cmd.output().expect("cannot run the C compiler");
