@@ -10,6 +10,11 @@
 //! brightest block's. Asserted: the image means agree within 1 %, and every bright block
 //! within 3 combined SE.
 //!
+//! With the same seeds the two images share their random numbers, so they agree far more
+//! closely than the SE (only rounding in the geometry separates them; the tests print the
+//! largest per-pixel difference); with the host's seeds offset (K + 1..2K) the runs are
+//! independent and the 3 SE bound is the real test. Both are run.
+//!
 //! The host is built by CMake (`cmake -S kernel/capi/examples/embree-host -B
 //! out/embree-host && cmake --build out/embree-host`, which `.ci/run` does), so these tests
 //! are ignored unless asked for: `cargo test --release -p sss-harness --test embree_host --
@@ -52,7 +57,10 @@ fn scene_text(scene: &str, width: u32, height: u32) -> String {
     assert!(text.contains(resolution), "{scene} changed");
     let root = repository().canonicalize().unwrap();
     text.replace(resolution, &format!("resolution = [{width}, {height}]"))
-        .replace("path = \"out/", &format!("path = \"{}/out/", root.display()))
+        .replace(
+            "path = \"out/",
+            &format!("path = \"{}/out/", root.display()),
+        )
         .replace(
             "path = \"harness/",
             &format!("path = \"{}/harness/", root.display()),
@@ -138,7 +146,9 @@ impl Runs {
     fn new(runs: Vec<Vec<f64>>) -> Self {
         let n = runs[0].len();
         let k = runs.len() as f64;
-        let mean = (0..n).map(|i| runs.iter().map(|r| r[i]).sum::<f64>() / k).collect();
+        let mean = (0..n)
+            .map(|i| runs.iter().map(|r| r[i]).sum::<f64>() / k)
+            .collect();
         Self { mean, runs }
     }
 
@@ -175,14 +185,24 @@ fn agreement(
     spp: u32,
     runs: u64,
     block: u32,
+    offset: u64,
 ) -> Agreement {
     let text = scene_text(scene, size.0, size.1);
     let a = Runs::new((1..=runs).map(|s| ours(&text, method, spp, s)).collect());
     let b = Runs::new(
         (1..=runs)
-            .map(|s| theirs(&text, host_method, spp, s, size))
+            .map(|s| theirs(&text, host_method, spp, s + offset, size))
             .collect(),
     );
+    // Per pixel, run 1 against the host's run 1: the largest difference relative to the
+    // image's mean.
+    let image_mean = a.runs[0].iter().sum::<f64>() / a.runs[0].len() as f64;
+    let largest = a.runs[0]
+        .iter()
+        .zip(&b.runs[0])
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+        / image_mean;
     let all: Vec<usize> = (0..a.mean.len()).collect();
     let (ma, sa) = mean_se(&a.over(&all));
     let (mb, sb) = mean_se(&b.over(&all));
@@ -213,9 +233,10 @@ fn agreement(
         worst_z,
     };
     eprintln!(
-        "{scene} {host_method} {}x{} {spp} spp x {runs} runs: mean ours {ma:.6e} ± {sa:.1e}, \
-         Embree {mb:.6e} ± {sb:.1e} (ratio {:.5}, {:+.2} SE); {} bright {block}x{block} \
-         blocks, worst |z| {:.2}",
+        "{scene} {host_method} {}x{} {spp} spp x {runs} runs, host seeds +{offset}: mean ours \
+         {ma:.6e} ± {sa:.1e}, Embree {mb:.6e} ± {sb:.1e} (ratio {:.5}, {:+.2} SE); {} bright \
+         {block}x{block} blocks, worst |z| {:.2}; largest pixel difference {largest:.2e} of \
+         the mean",
         w, h, result.ratio, result.mean_z, result.bright_blocks, result.worst_z
     );
     result
@@ -223,8 +244,16 @@ fn agreement(
 
 fn assert_agrees(r: &Agreement, what: &str) {
     assert!(r.bright_blocks > 0, "{what}: no bright block");
-    assert!((r.ratio - 1.0).abs() < 0.01, "{what}: mean ratio {}", r.ratio);
-    assert!(r.worst_z < 3.0, "{what}: a bright block at {:.2} SE", r.worst_z);
+    assert!(
+        (r.ratio - 1.0).abs() < 0.01,
+        "{what}: mean ratio {}",
+        r.ratio
+    );
+    assert!(
+        r.worst_z < 3.0,
+        "{what}: a bright block at {:.2} SE",
+        r.worst_z
+    );
 }
 
 #[test]
@@ -232,8 +261,10 @@ fn assert_agrees(r: &Agreement, what: &str) {
 fn embree_host_agrees_with_sss_render_on_the_builtin_bunny() {
     let scene = "harness/scenes/bunny-builtin-anchor-thin.toml";
     for (method, name) in [(Method::MonteCarlo, "mc"), (Method::HYBRID, "hybrid")] {
-        let r = agreement(scene, method, name, (64, 64), 4, 8, 16);
-        assert_agrees(&r, name);
+        for offset in [0, 8] {
+            let r = agreement(scene, method, name, (64, 64), 4, 8, 16, offset);
+            assert_agrees(&r, name);
+        }
     }
 }
 
@@ -255,7 +286,9 @@ fn embree_host_agrees_with_sss_render_on_a_scene_from_the_environment() {
         } else {
             Method::HYBRID
         };
-        let result = agreement(&scene, method, name, (r[0], r[1]), spp, runs, block);
-        assert_agrees(&result, name);
+        for offset in [0, runs] {
+            let result = agreement(&scene, method, name, (r[0], r[1]), spp, runs, block, offset);
+            assert_agrees(&result, name);
+        }
     }
 }
