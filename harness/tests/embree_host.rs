@@ -7,8 +7,8 @@
 //! against ours), so the images agree in distribution, not in bits. Per renderer, K
 //! independent renders (seeds 1..K); per block of B × B pixels the mean over runs and its
 //! SE from their spread. Bright blocks: this crate's block mean at least 10 % of the
-//! brightest block's. Asserted: the image means agree within 1 %, and every bright block
-//! within 3 combined SE.
+//! brightest block's. Asserted: the image means agree within 1 % (within 3 combined SE
+//! for independent runs, below), and every bright block within 3 combined SE.
 //!
 //! With the same seeds the two images share their random numbers, so they agree far more
 //! closely than the SE (only rounding in the geometry separates them; the tests print the
@@ -242,13 +242,23 @@ fn agreement(
     result
 }
 
-fn assert_agrees(r: &Agreement, what: &str) {
+/// The means within 1 % (with shared seeds) or within 3 SE (independent runs, whose
+/// spread may exceed 1 % at small sizes), and every bright block within 3 SE.
+fn assert_agrees(r: &Agreement, what: &str, independent: bool) {
     assert!(r.bright_blocks > 0, "{what}: no bright block");
-    assert!(
-        (r.ratio - 1.0).abs() < 0.01,
-        "{what}: mean ratio {}",
-        r.ratio
-    );
+    if independent {
+        assert!(
+            r.mean_z.abs() < 3.0,
+            "{what}: means {:+.2} SE apart",
+            r.mean_z
+        );
+    } else {
+        assert!(
+            (r.ratio - 1.0).abs() < 0.01,
+            "{what}: mean ratio {}",
+            r.ratio
+        );
+    }
     assert!(
         r.worst_z < 3.0,
         "{what}: a bright block at {:.2} SE",
@@ -263,7 +273,7 @@ fn embree_host_agrees_with_sss_render_on_the_builtin_bunny() {
     for (method, name) in [(Method::MonteCarlo, "mc"), (Method::HYBRID, "hybrid")] {
         for offset in [0, 8] {
             let r = agreement(scene, method, name, (64, 64), 4, 8, 16, offset);
-            assert_agrees(&r, name);
+            assert_agrees(&r, name, offset > 0);
         }
     }
 }
@@ -288,7 +298,7 @@ fn embree_host_agrees_with_sss_render_on_a_scene_from_the_environment() {
         };
         for offset in [0, runs] {
             let result = agreement(&scene, method, name, (r[0], r[1]), spp, runs, block, offset);
-            assert_agrees(&result, name);
+            assert_agrees(&result, name, offset > 0);
         }
     }
 }
