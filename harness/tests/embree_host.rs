@@ -302,3 +302,29 @@ fn embree_host_agrees_with_sss_render_on_a_scene_from_the_environment() {
         }
     }
 }
+
+#[test]
+#[ignore = "needs the Embree host, built by CMake (module docs)"]
+fn embree_host_image_does_not_depend_on_the_thread_count() {
+    let dir = std::env::temp_dir().join(format!("sss-embree-threads-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("scene.toml");
+    let text = scene_text("harness/scenes/bunny-builtin-anchor-thin.toml", 48, 48);
+    std::fs::write(&scene, text).unwrap();
+    let images: Vec<Vec<u8>> = ["1", "2", "3"]
+        .iter()
+        .map(|threads| {
+            let out = dir.join(format!("{threads}.pfm"));
+            let status = Command::new(host())
+                .arg(&scene)
+                .args(["--method", "hybrid", "--spp", "2", "--threads", threads])
+                .arg("--out")
+                .arg(&out)
+                .status()
+                .expect("cannot run the Embree host");
+            assert!(status.success());
+            std::fs::read(&out).unwrap()
+        })
+        .collect();
+    assert!(images[0] == images[1] && images[0] == images[2]);
+}

@@ -2,7 +2,7 @@
 # Installs the Debian packages the Embree host needs (if missing), builds
 # out/embree-host/sss-embree-render with CMake (which builds the C ABI's staticlib with
 # cargo), and runs its agreement test against `sss render` on the built-in bunny at
-# 64 x 64 (harness/tests/embree_host.rs).
+# 64 x 64 and its thread-count test (harness/tests/embree_host.rs).
 #
 # Usage: kernel/capi/examples/embree-host/run.sh
 set -euo pipefail
@@ -37,7 +37,7 @@ cmake -S kernel/capi/examples/embree-host -B out/embree-host -DCMAKE_BUILD_TYPE=
     -DSSS_CARGO_TARGET_DIR="$target_dir" >/dev/null
 cmake --build out/embree-host
 
-step "sss-embree-render against sss render: the built-in bunny, 64 x 64"
+step "sss-embree-render against sss render: the built-in bunny, 64 x 64; its thread count"
 SSS_EMBREE_RENDER="$root/out/embree-host/sss-embree-render" \
     cargo test --release -p sss-harness --test embree_host -- --ignored --nocapture \
-    embree_host_agrees_with_sss_render_on_the_builtin_bunny
+    --skip on_a_scene_from_the_environment
