@@ -118,9 +118,16 @@ fn ours(text: &str, method: Method, spp: u32, seed: u64) -> Vec<f64> {
 fn theirs(text: &str, method: &str, spp: u32, seed: u64, size: (u32, u32)) -> Vec<f64> {
     let dir = std::env::temp_dir().join(format!("sss-embree-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let scene = dir.join("scene.toml");
+    // One file per scene text, so that tests running at once do not share one.
+    let key = {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        text.hash(&mut h);
+        h.finish()
+    };
+    let scene = dir.join(format!("{key:016x}.toml"));
     std::fs::write(&scene, text).unwrap();
-    let out = dir.join(format!("{method}-{seed}.pfm"));
+    let out = dir.join(format!("{key:016x}-{method}-{seed}.pfm"));
     let status = Command::new(host())
         .arg(&scene)
         .args(["--method", method, "--spp", &spp.to_string()])
