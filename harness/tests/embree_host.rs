@@ -192,13 +192,37 @@ fn agreement(
     spp: u32,
     runs: u64,
     block: u32,
-    offset: u64,
-) -> Agreement {
+    offsets: &[u64],
+) -> Vec<Agreement> {
     let text = scene_text(scene, size.0, size.1);
     let a = Runs::new((1..=runs).map(|s| ours(&text, method, spp, s)).collect());
+    offsets
+        .iter()
+        .map(|&offset| {
+            compare(
+                scene,
+                &a,
+                &text,
+                host_method,
+                (size, spp, runs, block),
+                offset,
+            )
+        })
+        .collect()
+}
+
+/// This crate's runs `a` against the host's with seeds offset by `offset`.
+fn compare(
+    scene: &str,
+    a: &Runs,
+    text: &str,
+    host_method: &str,
+    (size, spp, runs, block): ((u32, u32), u32, u64, u32),
+    offset: u64,
+) -> Agreement {
     let b = Runs::new(
         (1..=runs)
-            .map(|s| theirs(&text, host_method, spp, s + offset, size))
+            .map(|s| theirs(text, host_method, spp, s + offset, size))
             .collect(),
     );
     // Per pixel, run 1 against the host's run 1: the largest difference relative to the
@@ -278,10 +302,9 @@ fn assert_agrees(r: &Agreement, what: &str, independent: bool) {
 fn embree_host_agrees_with_sss_render_on_the_builtin_bunny() {
     let scene = "harness/scenes/bunny-builtin-anchor-thin.toml";
     for (method, name) in [(Method::MonteCarlo, "mc"), (Method::HYBRID, "hybrid")] {
-        for offset in [0, 8] {
-            let r = agreement(scene, method, name, (64, 64), 4, 8, 16, offset);
-            assert_agrees(&r, name, offset > 0);
-        }
+        let r = agreement(scene, method, name, (64, 64), 4, 8, 16, &[0, 8]);
+        assert_agrees(&r[0], name, false);
+        assert_agrees(&r[1], name, true);
     }
 }
 
@@ -297,16 +320,28 @@ fn embree_host_agrees_with_sss_render_on_a_scene_from_the_environment() {
     let spp: u32 = var("SSS_AGREE_SPP", "4").parse().unwrap();
     let runs: u64 = var("SSS_AGREE_RUNS", "4").parse().unwrap();
     let block: u32 = var("SSS_AGREE_BLOCK", "32").parse().unwrap();
+    let mut results = vec![];
     for name in var("SSS_AGREE_METHODS", "mc hybrid").split_whitespace() {
         let method = if name == "mc" {
             Method::MonteCarlo
         } else {
             Method::HYBRID
         };
-        for offset in [0, runs] {
-            let result = agreement(&scene, method, name, (r[0], r[1]), spp, runs, block, offset);
-            assert_agrees(&result, name, offset > 0);
-        }
+        let found = agreement(
+            &scene,
+            method,
+            name,
+            (r[0], r[1]),
+            spp,
+            runs,
+            block,
+            &[0, runs],
+        );
+        results.push((name.to_string(), found));
+    }
+    for (name, found) in &results {
+        assert_agrees(&found[0], name, false);
+        assert_agrees(&found[1], name, true);
     }
 }
 
