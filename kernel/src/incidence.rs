@@ -202,7 +202,8 @@ impl IncidenceSampler {
             return None;
         }
         let k = ((xi_hit * count as f32) as usize).min(count - 1);
-        let x_i = self.hits.hits()[k];
+        // `k < count`: `get` only keeps the code free of a panic path.
+        let x_i = *self.hits.hits().get(k)?;
         // The chosen axis's probe passes through x_i and keeps it: its count is N_a.
         let pdf = self.density(
             surface,

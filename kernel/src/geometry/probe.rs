@@ -78,29 +78,47 @@ impl HitBuffer {
     /// not nearer than the last kept) is dropped and [`Self::dropped`] grows by one
     /// (saturating). Returns whether `hit` is kept. At most [`MAX_PROBE_HITS`] steps.
     pub fn push(&mut self, hit: SurfacePoint) -> bool {
-        let len = self.len;
+        // Every access goes through `get`/`get_mut` on the fixed array (the indices are in
+        // range by construction), so that no panic path is compiled in: a bare-metal build
+        // links none.
+        let len = self.len.min(MAX_PROBE_HITS);
         let mut at = len;
-        while at > 0 && self.hits[at - 1].distance.total_cmp(&hit.distance) == Ordering::Greater {
+        while let Some(before) = at.checked_sub(1).and_then(|i| self.hits.get(i)) {
+            if before.distance.total_cmp(&hit.distance) != Ordering::Greater {
+                break;
+            }
             at -= 1;
         }
-        if len == MAX_PROBE_HITS {
+        let end = if len == MAX_PROBE_HITS {
             self.dropped = self.dropped.saturating_add(1);
             if at == MAX_PROBE_HITS {
                 return false;
             }
-            self.hits.copy_within(at..MAX_PROBE_HITS - 1, at + 1);
+            MAX_PROBE_HITS - 1
         } else {
-            self.hits.copy_within(at..len, at + 1);
-            self.len += 1;
+            self.len = len + 1;
+            len
+        };
+        // Shift [at, end) one place up, farthest first, then insert.
+        let mut i = end;
+        while i > at {
+            if let Some(&moved) = self.hits.get(i - 1) {
+                if let Some(slot) = self.hits.get_mut(i) {
+                    *slot = moved;
+                }
+            }
+            i -= 1;
         }
-        self.hits[at] = hit;
+        if let Some(slot) = self.hits.get_mut(at) {
+            *slot = hit;
+        }
         true
     }
 
     /// The crossings kept, nearest to `a` first.
     #[must_use]
     pub fn hits(&self) -> &[SurfacePoint] {
-        &self.hits[..self.len]
+        self.hits.get(..self.len).unwrap_or(&[])
     }
 
     /// How many crossings are kept (≤ [`MAX_PROBE_HITS`]).
