@@ -238,6 +238,14 @@ impl Handoff for CHandoff<'_> {
     }
 }
 
+/// Runs `f` with an incidence sampler (its two hit buffers, about 3.6 KB) in a frame of
+/// its own, so that walks without the probe hand-off do not carry it on their stack.
+#[inline(never)]
+fn with_sampler<T>(f: impl FnOnce(&mut IncidenceSampler) -> T) -> T {
+    let mut sampler = IncidenceSampler::new();
+    f(&mut sampler)
+}
+
 /// Traces one eye path that entered the medium as `*start` says (the refracted camera
 /// ray, its weight carrying F_t), with next-event estimation through `eye->sample_light`
 /// at every scattering event and, on a hybrid switch, the hand-off `eye->handoff`;
@@ -313,30 +321,6 @@ pub unsafe extern "C" fn sss_eye_walk(
         segment_hits: callbacks.segment_hits,
         faults: &faults,
     };
-    let mut sampler = IncidenceSampler::new();
-    let mut handoff = match lit {
-        None => CHandoff::None,
-        Some(irradiance) => {
-            let irradiance = CIrradiance {
-                user: callbacks.user,
-                irradiance,
-                faults: &faults,
-            };
-            if probe {
-                CHandoff::Probe(ProbeHandoff {
-                    surface: &view,
-                    dipole: &dipole,
-                    irradiance,
-                    sampler: &mut sampler,
-                })
-            } else {
-                CHandoff::Planar(PlanarHandoff {
-                    dipole: &dipole,
-                    irradiance,
-                })
-            }
-        }
-    };
     // SAFETY: `stream` was read by `read_inputs`, so it is non-null and aligned; readable
     // and writable for the call (contract); this function holds no reference to it.
     let mut shared = unsafe { SharedStream::new(stream) };
@@ -346,16 +330,43 @@ pub unsafe extern "C" fn sss_eye_walk(
         stream: shared.as_ptr(),
         faults: &faults,
     };
-    let summary: EyeSummary = eye_walk(
-        &medium,
-        &surface,
-        &config,
-        &start,
-        &mut connection,
-        &mut handoff,
-        &mut tally,
-        &mut shared,
-    );
+    let mut walk = |handoff: &mut CHandoff<'_>| -> EyeSummary {
+        eye_walk(
+            &medium,
+            &surface,
+            &config,
+            &start,
+            &mut connection,
+            handoff,
+            &mut tally,
+            &mut shared,
+        )
+    };
+    let summary = match lit {
+        None => walk(&mut CHandoff::None),
+        Some(irradiance) => {
+            let irradiance = CIrradiance {
+                user: callbacks.user,
+                irradiance,
+                faults: &faults,
+            };
+            if probe {
+                with_sampler(|sampler| {
+                    walk(&mut CHandoff::Probe(ProbeHandoff {
+                        surface: &view,
+                        dipole: &dipole,
+                        irradiance,
+                        sampler,
+                    }))
+                })
+            } else {
+                walk(&mut CHandoff::Planar(PlanarHandoff {
+                    dipole: &dipole,
+                    irradiance,
+                }))
+            }
+        }
+    };
     let faults = faults.get();
     let record = SssEyeSummary {
         walk: SssWalkSummary::of(&summary.walk, faults),
