@@ -109,6 +109,33 @@ impl Pool {
         fold.finish()
     }
 
+    /// [`Pool::run`], abandoned when `stop()` turns true: no chunk is handed out after that,
+    /// the chunks in progress finish, and the result is `None`. Run to the end, it is
+    /// [`Pool::run`]'s total bit for bit.
+    pub fn run_until<T, F>(
+        &self,
+        photons: u64,
+        progress: &ProgressBar,
+        empty: T,
+        stop: &(dyn Fn() -> bool + Sync),
+        chunk_tally: F,
+    ) -> Option<T>
+    where
+        T: Merge + Send,
+        F: Fn(u64) -> T + Sync,
+    {
+        let mut fold = InOrderFold::new(empty);
+        let complete = self.run_chunks_until(
+            photons,
+            0..chunk_count(photons),
+            progress,
+            stop,
+            chunk_tally,
+            |k, tally| fold.push(k, &tally),
+        );
+        complete.then(|| fold.finish())
+    }
+
     /// Computes `chunk_tally(k)` for every chunk `k` in `chunks` in parallel and hands each
     /// tally to `sink` strictly in index order (`chunks.start`, then the next, …), under a
     /// lock; `progress` advances by each chunk's photon count (`photons` is the run's
@@ -129,6 +156,28 @@ impl Pool {
         F: Fn(u64) -> T + Sync,
         S: FnMut(u64, T) + Send,
     {
+        self.run_chunks_until(photons, chunks, progress, &|| false, chunk_tally, sink);
+    }
+
+    /// [`Pool::run_chunks`], stopped when `stop()` turns true: it is asked before each chunk
+    /// is handed out, so the chunks handed out are a prefix of `chunks`; they all finish
+    /// and reach the sink in order, and the rest never start. Returns whether every chunk
+    /// ran. A caller on another thread stops a run this way (the Python binding, on
+    /// Ctrl-C) within one chunk per thread.
+    pub fn run_chunks_until<T, F, S>(
+        &self,
+        photons: u64,
+        chunks: Range<u64>,
+        progress: &ProgressBar,
+        stop: &(dyn Fn() -> bool + Sync),
+        chunk_tally: F,
+        sink: S,
+    ) -> bool
+    where
+        T: Send,
+        F: Fn(u64) -> T + Sync,
+        S: FnMut(u64, T) + Send,
+    {
         let end = chunks.end.max(chunks.start);
         let state = Mutex::new(Ordered {
             next: chunks.start,
@@ -136,7 +185,7 @@ impl Pool {
             sink,
         });
         let work = || {
-            chunks.par_bridge().for_each(|k| {
+            chunks.take_while(|_| !stop()).par_bridge().for_each(|k| {
                 let tally = chunk_tally(k);
                 let range = chunk_range(photons, k);
                 progress.inc(range.end - range.start);
@@ -149,7 +198,8 @@ impl Pool {
         };
         self.install(work);
         let state = state.into_inner().unwrap_or_else(PoisonError::into_inner);
-        debug_assert!(state.pending.is_empty() && state.next == end);
+        debug_assert!(state.pending.is_empty());
+        state.next == end
     }
 }
 
@@ -302,6 +352,44 @@ mod tests {
                 |_, _| none += 1,
             );
             assert_eq!(none, 0);
+        }
+    }
+
+    #[test]
+    fn a_stopped_run_hands_out_a_prefix_and_says_so() {
+        use std::sync::atomic::{AtomicU64, Ordering};
+        let photons = 1_000_000 * CHUNK_PHOTONS;
+        for threads in [Some(1), Some(2)] {
+            let pool = Pool::new(threads).unwrap();
+            let asked = AtomicU64::new(0);
+            let stop = || asked.fetch_add(1, Ordering::Relaxed) >= 7;
+            let mut seen = Vec::new();
+            let complete = pool.run_chunks_until(
+                photons,
+                0..chunk_count(photons),
+                &ProgressBar::hidden(),
+                &stop,
+                |k| k,
+                |k, t| seen.push((k, t)),
+            );
+            assert!(!complete);
+            assert_eq!(seen, (0..7).map(|k| (k, k)).collect::<Vec<_>>());
+            let never = pool.run_until(
+                10 * CHUNK_PHOTONS,
+                &ProgressBar::hidden(),
+                Sum::default(),
+                &|| false,
+                |k| Sum(vec![k]),
+            );
+            assert_eq!(never.map(|s| s.0), Some((0..10).collect()));
+            let at_once = pool.run_until(
+                10 * CHUNK_PHOTONS,
+                &ProgressBar::hidden(),
+                Sum::default(),
+                &|| true,
+                |k| Sum(vec![k]),
+            );
+            assert!(at_once.is_none());
         }
     }
 }

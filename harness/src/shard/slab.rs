@@ -15,6 +15,8 @@
 use std::path::Path;
 use std::time::Instant;
 
+use indicatif::ProgressBar;
+
 use serde::{Deserialize, Serialize};
 use sss_kernel::Medium;
 
@@ -26,6 +28,7 @@ use crate::experiment::slab::{RadialTally, Rings, SlabConfig, SlabResult, SlabRu
 use crate::ledger::LedgerTotals;
 use crate::method::Method;
 use crate::parallel::{chunk_count, chunk_range, progress_bar, InOrderFold, Pool, CHUNK_PHOTONS};
+use crate::render::Stop;
 
 /// A method as the partial names it: `mc`, `hybrid:paper`, `hybrid:nearest`, `dipole`.
 #[must_use]
@@ -289,7 +292,8 @@ pub fn header(config: &SlabConfig, methods: &[Method], shard: ShardSpec) -> Head
 }
 
 /// Runs shard `shard` of the run (`config`, `methods`) on `pool` and writes its partial
-/// to `path` (atomically: see the module docs). Returns the header written.
+/// to `path` (atomically: see the module docs), with a progress bar per method on stderr
+/// (hidden with `quiet`). Returns the header written.
 ///
 /// # Errors
 /// [`ShardError::Io`] if the file cannot be written (no file is left under `path`).
@@ -301,6 +305,36 @@ pub fn write_partial(
     pool: &Pool,
     quiet: bool,
 ) -> Result<(Header, Trailer), ShardError> {
+    let bars = |method: Method, photons: u64| {
+        progress_bar(
+            photons,
+            &crate::experiment::slab::label(method),
+            quiet || photons == 0,
+        )
+    };
+    write_partial_until(config, methods, shard, path, pool, &bars, &Stop::never())?.ok_or_else(
+        || ShardError::Io("internal error: a shard that is never stopped stopped".to_string()),
+    )
+}
+
+/// [`write_partial`], abandoned when `stop` is requested: no chunk starts after the
+/// request, no file is left under `path` (nor a temporary one) and the
+/// result is `Ok(None)`. `bars(method, photons)` gives the progress bar of each
+/// photon-tracing method (`photons`: the shard's), finished and cleared after the method.
+/// Not stopped, the file is [`write_partial`]'s byte for byte but for the trailer's
+/// seconds.
+///
+/// # Errors
+/// [`ShardError::Io`] if the file cannot be written (no file is left under `path`).
+pub fn write_partial_until(
+    config: &SlabConfig,
+    methods: &[Method],
+    shard: ShardSpec,
+    path: &Path,
+    pool: &Pool,
+    bars: &dyn Fn(Method, u64) -> ProgressBar,
+    stop: &Stop,
+) -> Result<Option<(Header, Trailer)>, ShardError> {
     let header = header(config, methods, shard);
     // The merge rebuilds the run from the header: check now that it gives this run back.
     match run_from_description(&header.run) {
@@ -320,15 +354,12 @@ pub fn write_partial(
         let started = Instant::now();
         if method != Method::Dipole {
             let run = SlabRun::new(config, method);
-            let bar = progress_bar(
-                header.units.shard,
-                &crate::experiment::slab::label(method),
-                quiet || header.units.shard == 0,
-            );
-            pool.run_chunks(
+            let bar = bars(method, header.units.shard);
+            let complete = pool.run_chunks_until(
                 config.photons,
                 range.clone(),
                 &bar,
+                &|| stop.requested(),
                 |k| run.chunk(k),
                 |_, tally| {
                     record.clear();
@@ -337,12 +368,16 @@ pub fn write_partial(
                 },
             );
             bar.finish_and_clear();
+            if !complete {
+                // Dropping the writer deletes the temporary file.
+                return Ok(None);
+            }
         }
         seconds.push(started.elapsed().as_secs_f64());
     }
     let trailer = Trailer { seconds };
     writer.finish(&trailer)?;
-    Ok((header, trailer))
+    Ok(Some((header, trailer)))
 }
 
 /// Merges slab partials already checked by [`super::set::check`] (same run, no overlap),
@@ -462,6 +497,32 @@ mod tests {
         assert_eq!(bytes.len(), record_bytes(20, tally.band_sum.len()));
         assert_eq!(decode_tally(&bytes, &run.empty()), Some(tally));
         assert_eq!(decode_tally(&bytes[1..], &run.empty()), None);
+    }
+
+    #[test]
+    fn a_stopped_shard_leaves_no_file() {
+        let c = config();
+        let dir = std::env::temp_dir().join(format!("sss-stopped-shard-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("part.sssp");
+        let pool = Pool::new(Some(1)).unwrap();
+        let flag = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(true));
+        let stop = Stop::new(Some(flag), None);
+        let bars = |_: Method, _: u64| ProgressBar::hidden();
+        let methods = [Method::MonteCarlo];
+        let written =
+            write_partial_until(&c, &methods, ShardSpec::WHOLE, &path, &pool, &bars, &stop);
+        assert_eq!(written, Ok(None));
+        assert_eq!(
+            std::fs::read_dir(&dir).unwrap().count(),
+            0,
+            "a file was left"
+        );
+        let (header, _) =
+            write_partial(&c, &methods, ShardSpec::WHOLE, &path, &pool, true).unwrap();
+        assert_eq!(header.chunks.end, 3);
+        assert!(path.exists());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

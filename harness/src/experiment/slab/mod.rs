@@ -49,6 +49,7 @@ use sss_kernel::Medium;
 use crate::ledger::LedgerTotals;
 use crate::method::Method;
 use crate::parallel::{chunk_range, progress_bar, Pool};
+use crate::render::Stop;
 use crate::stats::mean_and_stderr;
 
 mod report;
@@ -406,14 +407,38 @@ pub fn run_slab(
     pool: &Pool,
     progress: &ProgressBar,
 ) -> SlabResult {
+    run_slab_until(config, method, pool, progress, &Stop::never())
+        .expect("a stop that is never requested never stops a run")
+}
+
+/// [`run_slab`], abandoned when `stop` is requested: no chunk starts after the request,
+/// and the result is `None`. Not stopped, it is [`run_slab`]'s
+/// result bit for bit (the same chunk tallies folded in the same order). A caller that
+/// stops a run from another thread (the Python binding, polling for Ctrl-C) sets the
+/// stop's flag; chunks in progress finish first, so a stop takes effect within one chunk
+/// per thread.
+#[must_use]
+pub fn run_slab_until(
+    config: &SlabConfig,
+    method: Method,
+    pool: &Pool,
+    progress: &ProgressBar,
+    stop: &Stop,
+) -> Option<SlabResult> {
     let started = Instant::now();
     let run = SlabRun::new(config, method);
     let tally = if method.traces_paths() {
-        pool.run(config.photons, progress, run.empty(), |k| run.chunk(k))
+        pool.run_until(
+            config.photons,
+            progress,
+            run.empty(),
+            &|| stop.requested(),
+            |k| run.chunk(k),
+        )?
     } else {
         run.empty()
     };
-    run.finish(&tally, started.elapsed().as_secs_f64())
+    Some(run.finish(&tally, started.elapsed().as_secs_f64()))
 }
 
 /// The methods E1 runs: pure Monte Carlo, the hybrid (either placement) and the dipole.
@@ -535,6 +560,29 @@ mod tests {
         assert_eq!(rings.within(0.2, 0.5), 2..5);
         assert_eq!(rings.within(3.0, 5.0), 30..50);
         assert_eq!(rings.within(30.0, 50.0), 200..200);
+    }
+
+    #[test]
+    fn a_stoppable_run_is_the_run_and_a_stopped_one_gives_nothing() {
+        let config = SlabConfig {
+            medium: medium(),
+            photons: 9000,
+            seed: 3,
+            rings: Rings { dr: 0.1, bins: 20 },
+            max_events: 100_000,
+        };
+        let pool = Pool::new(Some(2)).unwrap();
+        let bar = ProgressBar::hidden();
+        let method = Method::Hybrid(SourcePlacement::Paper);
+        let mut whole = run_slab(&config, method, &pool, &bar);
+        let mut until = run_slab_until(&config, method, &pool, &bar, &Stop::never()).unwrap();
+        (whole.seconds, until.seconds) = (0.0, 0.0);
+        assert_eq!(whole, until);
+        let flag = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(true));
+        let stopped = Stop::new(Some(flag), None);
+        assert_eq!(run_slab_until(&config, method, &pool, &bar, &stopped), None);
+        // The dipole traces nothing, so a stop cannot cut it short.
+        assert!(run_slab_until(&config, Method::Dipole, &pool, &bar, &stopped).is_some());
     }
 
     #[test]
