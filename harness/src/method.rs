@@ -72,6 +72,15 @@ impl Method {
         Self::Dipole,
     ];
 
+    /// The methods that render an image: every one but the dipole's closed form (E1's).
+    pub const RENDERED: [Self; 5] = [
+        Self::MonteCarlo,
+        Self::Hybrid(Placement::Paper),
+        Self::Hybrid(Placement::Nearest),
+        Self::Jensen(SingleScatter::Connected),
+        Self::Jensen(SingleScatter::AtEntry),
+    ];
+
     /// The hybrid with the default placement.
     pub const HYBRID: Self = Self::Hybrid(Placement::Paper);
 

@@ -16,7 +16,7 @@ use numpy::{IntoPyArray, PyArray2, PyArray3};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
-use sss_harness::cli::render::{RenderReport, RENDER_METHODS};
+use sss_harness::cli::render::RenderReport;
 use sss_harness::output::exr::read_exr as harness_read_exr;
 use sss_harness::parallel::Pool;
 use sss_harness::render::film::Component;
@@ -401,7 +401,7 @@ pub fn render(
     let mut scene = load(scene)?;
     let settings = &mut scene.settings;
     if let Some(method) = method {
-        settings.method = args::method(method, &RENDER_METHODS, "hybrid, ")?;
+        settings.method = args::method(method, &sss_harness::method::Method::RENDERED, "hybrid, ")?;
     }
     if let Some(p) = placement {
         settings.method = settings.method.with_placement(p);

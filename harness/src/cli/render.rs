@@ -21,7 +21,7 @@ use clap::Args;
 use serde::Serialize;
 
 use super::{check_threads, CliError};
-use crate::method::{self, placement_parser, Method, Placement, SingleScatter};
+use crate::method::{self, placement_parser, Method, Placement};
 use crate::output::compare::{compare, write_comparison_png, Comparison};
 use crate::output::exr::{read_exr, write_exr};
 use crate::output::image::{auto_exposure, write_png, write_scalar_png, RgbImage};
@@ -34,15 +34,6 @@ use crate::scene::{shadow_roulette, transport_parser};
 use crate::shard::render::write_partial;
 use crate::shard::ShardSpec;
 
-/// The methods that render an image (every one but the dipole's closed form).
-pub const RENDER_METHODS: [Method; 5] = [
-    Method::MonteCarlo,
-    Method::Hybrid(Placement::Paper),
-    Method::Hybrid(Placement::Nearest),
-    Method::Jensen(SingleScatter::Connected),
-    Method::Jensen(SingleScatter::AtEntry),
-];
-
 /// Options of `sss render`.
 #[derive(Clone, Debug, Args)]
 pub struct RenderArgs {
@@ -53,7 +44,7 @@ pub struct RenderArgs {
     #[arg(long, value_name = "FILE", required_unless_present = "partial")]
     pub out: Option<PathBuf>,
     /// The subsurface method (default: the scene's, else hybrid).
-    #[arg(long, value_parser = method::parser(&RENDER_METHODS))]
+    #[arg(long, value_parser = method::parser(&Method::RENDERED))]
     pub method: Option<Method>,
     /// The hybrid's source placement (default: the method's or the scene's, else paper).
     #[arg(long, value_parser = placement_parser())]
@@ -259,7 +250,7 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     let mut scene = load_scene(&args.scene)?;
     if let Some(method) = args.method {
         scene.settings.method = method
-            .accepted_in("method", &RENDER_METHODS)
+            .accepted_in("method", &Method::RENDERED)
             .map_err(CliError::Input)?;
     }
     if let Some(placement) = args.placement {

@@ -6,7 +6,6 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use super::render::RENDER_METHODS;
 use super::{at_least_one, check_ratio, check_threads, narrow, CliError};
 use crate::experiment::events::ratio_medium;
 use crate::experiment::profiles::{profiles_csv, write_images, MethodReport, ProfilePlan};
@@ -48,7 +47,7 @@ pub struct ExperimentArgs {
     pub eta: f64,
     /// Methods, comma-separated (default: mc, hybrid-paper, hybrid-nearest, jensen, and
     /// for `sss shadow` also jensen-at-entry).
-    #[arg(long, value_parser = method::parser(&RENDER_METHODS), value_delimiter = ',')]
+    #[arg(long, value_parser = method::parser(&Method::RENDERED), value_delimiter = ',')]
     pub methods: Option<Vec<Method>>,
     /// Profile bins (columns are pooled; at least the column count keeps every column).
     #[arg(long, default_value_t = 32, allow_negative_numbers = true)]
@@ -113,7 +112,7 @@ impl ExperimentArgs {
         let medium = ratio_medium(self.ratio, narrow("g", self.g)?, narrow("eta", self.eta)?)?;
         let mut methods: Vec<Method> = Vec::new();
         for &m in names {
-            m.accepted_in("methods", &RENDER_METHODS)
+            m.accepted_in("methods", &Method::RENDERED)
                 .map_err(CliError::Input)?;
             if !methods.contains(&m) {
                 methods.push(m);

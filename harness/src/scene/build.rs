@@ -12,22 +12,13 @@ use super::file::{
 };
 use super::{shadow_roulette, MAX_RESOLUTION};
 use crate::mesh::{builtin, Mesh};
-use crate::method::{Method, Placement, SingleScatter};
+use crate::method::Method;
 use crate::render::geometry::SceneSurface;
 use crate::render::material::{preset, preset_names, PRESET_ETA};
 use crate::render::mesh_geometry::MeshGeometry;
 use crate::render::{
     Camera, Gloss, Light, Lights, Material, Occluder, Projection, RenderSettings, Scene,
 };
-
-/// The methods a scene may name (every one but the dipole's closed form).
-const RENDER_METHODS: [Method; 5] = [
-    Method::MonteCarlo,
-    Method::Hybrid(Placement::Paper),
-    Method::Hybrid(Placement::Nearest),
-    Method::Jensen(SingleScatter::Connected),
-    Method::Jensen(SingleScatter::AtEntry),
-];
 
 /// A one-line error with the file's name in front.
 fn bad(file: &str, message: impl std::fmt::Display) -> String {
@@ -453,7 +444,7 @@ fn settings(name: &str, r: &RenderFile) -> Result<RenderSettings, String> {
     let method = r
         .method
         .unwrap_or(d.method)
-        .accepted_in("render method", &RENDER_METHODS)
+        .accepted_in("render method", &Method::RENDERED)
         .map_err(|e| bad(name, e))?;
     let method = r.placement.map_or(method, |p| method.with_placement(p));
     let spp = r.spp.unwrap_or(d.spp);
