@@ -27,7 +27,9 @@ use std::sync::Mutex;
 
 use peak_alloc::PeakAlloc;
 
+pub mod scene;
 pub mod seeds;
+pub mod shard;
 
 /// The counting allocator under every binary that links this crate.
 #[global_allocator]
@@ -40,7 +42,11 @@ static MEASURE: Mutex<()> = Mutex::new(());
 pub type Body = fn(&[u8]);
 
 /// Every target, by its name in `fuzz/Cargo.toml`, with its body.
-pub const TARGETS: &[(&str, Body)] = &[];
+pub const TARGETS: &[(&str, Body)] = &[
+    ("scene_toml", scene::scene_toml),
+    ("shard_partial", shard::shard_partial),
+    ("shard_merge", shard::shard_merge),
+];
 
 /// An upper bound on the heap one call may hold at its peak: `fixed + per_byte × len` bytes
 /// for an input of `len` bytes.
@@ -65,7 +71,9 @@ impl Budget {
     /// # Panics
     /// If the bound is exceeded; `what` names the call in the message.
     pub fn check<T>(self, what: &str, len: usize, call: impl FnOnce() -> T) -> T {
-        let guard = MEASURE.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let guard = MEASURE
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         let before = HEAP.current_usage();
         HEAP.reset_peak_usage();
         let result = call();

@@ -34,8 +34,8 @@ fn every_target_has_a_fuzz_target_file_and_a_bin_entry() {
     let manifest = std::fs::read_to_string(fuzz.join("Cargo.toml")).expect("fuzz/Cargo.toml");
     for (target, _) in TARGETS {
         let file = fuzz.join(format!("fuzz_targets/{target}.rs"));
-        let text = std::fs::read_to_string(&file)
-            .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+        let text =
+            std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
         assert!(
             text.contains(&format!("body(\"{target}\")")),
             "{} does not call its body",
@@ -73,7 +73,12 @@ fn pseudo_random_inputs() {
     for (target, body) in TARGETS {
         for index in 0..CASES {
             let input = pseudo_random_bytes(0x5eed_f019, index, 512);
-            run_case(target, *body, &input, &format!("pseudo-random input {index}"));
+            run_case(
+                target,
+                *body,
+                &input,
+                &format!("pseudo-random input {index}"),
+            );
         }
     }
 }

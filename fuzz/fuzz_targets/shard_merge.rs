@@ -1,0 +1,7 @@
+//! Fuzz target `shard_merge`: its body is `sss_fuzz_bodies::body("shard_merge")` (see the body's docs for
+//! the properties); `harness/fuzz-bodies/tests/replay.rs` replays `fuzz/regressions/shard_merge/`.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| (sss_fuzz_bodies::body("shard_merge").expect("registered"))(data));
