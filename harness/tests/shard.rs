@@ -462,6 +462,54 @@ fn merge_refuses_corrupt_truncated_and_foreign_files() {
     assert_eq!(String::from_utf8_lossy(&out.stderr).lines().count(), 1);
 }
 
+/// As [`refused`], for a merge with `--allow-partial`: its warning line about the
+/// incomplete set may come first, the refusal is the last line.
+fn refused_allowing_partial(out: &Output, needle: &str) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "expected a refusal: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let last = stderr.lines().last().unwrap_or_default();
+    assert!(
+        last.starts_with("error: ") && last.contains(needle),
+        "{stderr:?} lacks {needle:?}"
+    );
+    assert!(
+        stderr.lines().count() <= 2,
+        "more than a warning and an error: {stderr}"
+    );
+    assert!(out.stdout.is_empty(), "printed a result: {out:?}");
+}
+
+/// A header may not make the merge allocate more than the files hold: rings beyond the
+/// limit are refused, and tallies are allocated only for a layout a partial with records
+/// has (an empty shard's header alone claims nothing).
+#[test]
+fn merge_refuses_headers_that_claim_more_than_their_files_hold() {
+    let d = dir("claims");
+    // 20 000 photons are 5 chunks: shard 0/10 is empty.
+    let empty = shard(&BASE, 0, 10, 0, &d);
+    let huge = d.join("huge-bins.sssp");
+    forge(&empty, &huge, |h| {
+        h.run["bins"] = serde_json::json!(1_000_000_000_000_u64)
+    });
+    refused_allowing_partial(
+        &merge(&[huge], &["--allow-partial"]),
+        "invalid bins = 1000000000000: expected an integer from 1 to 100000",
+    );
+    let many = d.join("many-bins.sssp");
+    forge(&empty, &many, |h| {
+        h.run["bins"] = serde_json::json!(100_000)
+    });
+    refused_allowing_partial(
+        &merge(&[many], &["--allow-partial"]),
+        "no partial holds records of this run's layout (100000 rings",
+    );
+    refused_allowing_partial(
+        &merge(&[empty], &["--allow-partial"]),
+        "no partial holds records of this run's layout",
+    );
+}
+
 #[test]
 fn merge_names_missing_shards_unless_allowed() {
     let run = [

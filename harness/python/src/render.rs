@@ -408,6 +408,7 @@ pub fn render(
     }
     if let Some(spp) = spp {
         settings.spp = args::positive_u32("spp", spp)?;
+        sss_harness::render::film::check_spp(settings.spp).map_err(crate::errors::value_error)?;
     }
     if let Some(seed) = seed {
         settings.seed = args::seed(seed)?;

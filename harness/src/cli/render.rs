@@ -257,7 +257,7 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         scene.settings.method = scene.settings.method.with_placement(placement);
     }
     if let Some(spp) = args.spp {
-        super::at_least_one("spp", u64::from(spp))?;
+        crate::render::film::check_spp(spp).map_err(CliError::Input)?;
         scene.settings.spp = spp;
     }
     if let Some(seed) = args.seed {

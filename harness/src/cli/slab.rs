@@ -18,12 +18,11 @@ use crate::parallel::Pool;
 use crate::shard::slab::write_partial;
 use crate::shard::ShardSpec;
 
-/// The most rings `--bins` accepts (the paper placement costs about two exponentials per
-/// ring per photon).
-pub const MAX_BINS: usize = 100_000;
+/// The most rings `--bins` accepts ([`Rings::MAX_BINS`]).
+pub const MAX_BINS: usize = Rings::MAX_BINS;
 
-/// The range `--dr` accepts, in the medium's length unit.
-pub const DR_RANGE: (f64, f64) = (1e-9, 1e9);
+/// The range `--dr` accepts, in the medium's length unit ([`Rings::DR_RANGE`]).
+pub const DR_RANGE: (f64, f64) = Rings::DR_RANGE;
 
 /// `--method`: the methods `sss slab` runs, in output order (`all`: mc, hybrid, dipole).
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -158,18 +157,12 @@ impl SlabArgs {
         at_least_one("photons", self.photons)?;
         at_least_one("max-events", u64::from(self.max_events))?;
         check_threads(self.threads)?;
-        if !(self.dr >= DR_RANGE.0 && self.dr <= DR_RANGE.1) {
-            return Err(CliError::Input(format!(
-                "invalid dr = {}: expected a ring width from {:e} to {:e}",
-                self.dr, DR_RANGE.0, DR_RANGE.1
-            )));
+        Rings {
+            dr: self.dr,
+            bins: self.bins,
         }
-        if !(1..=MAX_BINS).contains(&self.bins) {
-            return Err(CliError::Input(format!(
-                "invalid bins = {}: expected an integer from 1 to {MAX_BINS}",
-                self.bins
-            )));
-        }
+        .check()
+        .map_err(CliError::Input)?;
         if let Some(path) = &self.plot {
             plot::format_of(path)?;
         }

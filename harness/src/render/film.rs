@@ -28,6 +28,25 @@ pub const PASS_SPP: u32 = 8;
 /// 2⁶⁴, the fixed-point scale.
 const FIXED_SCALE: f64 = 18_446_744_073_709_551_616.0;
 
+/// The most samples per pixel a render takes: 2²⁴ (2²¹ passes). A film records which
+/// passes it holds, one entry each, so the bound keeps that record small (a few MB)
+/// whatever a scene or a partial file asks for.
+pub const MAX_SPP: u32 = 1 << 24;
+
+/// Checks a render's samples per pixel: 1 to [`MAX_SPP`].
+///
+/// # Errors
+/// `invalid spp = N: expected an integer from 1 to 16777216`.
+pub fn check_spp(spp: u32) -> Result<(), String> {
+    if (1..=MAX_SPP).contains(&spp) {
+        Ok(())
+    } else {
+        Err(format!(
+            "invalid spp = {spp}: expected an integer from 1 to {MAX_SPP}"
+        ))
+    }
+}
+
 /// The number of passes for `spp` samples per pixel: ⌈spp / [`PASS_SPP`]⌉.
 #[must_use]
 pub fn pass_count(spp: u32) -> u32 {

@@ -13,6 +13,7 @@ use super::file::{
 use super::{shadow_roulette, MAX_RESOLUTION};
 use crate::mesh::{builtin, Mesh};
 use crate::method::Method;
+use crate::render::film::check_spp;
 use crate::render::geometry::SceneSurface;
 use crate::render::material::{preset, preset_names, PRESET_ETA};
 use crate::render::mesh_geometry::MeshGeometry;
@@ -448,12 +449,12 @@ fn settings(name: &str, r: &RenderFile) -> Result<RenderSettings, String> {
         .map_err(|e| bad(name, e))?;
     let method = r.placement.map_or(method, |p| method.with_placement(p));
     let spp = r.spp.unwrap_or(d.spp);
-    if spp == 0 {
-        return Err(bad(
+    check_spp(spp).map_err(|e| {
+        bad(
             name,
-            "invalid render spp = 0: expected an integer >= 1",
-        ));
-    }
+            format!("invalid render {}", e.trim_start_matches("invalid ")),
+        )
+    })?;
     let max_events = r.max_events.unwrap_or(d.max_events);
     if max_events == 0 {
         return Err(bad(

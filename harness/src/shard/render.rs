@@ -59,8 +59,9 @@ use super::format::{
 use super::{Kind, ShardError, ShardSpec};
 use crate::method::{deserialize_placement, serialize_placement, Method, Placement};
 use crate::parallel::Pool;
-use crate::render::film::{pass_count, Film, PixelSums};
+use crate::render::film::{check_spp, pass_count, Film, PixelSums};
 use crate::render::{add_pass, progress_bar, Scene, SceneSurface, PASS_SPP};
+use crate::scene::MAX_RESOLUTION;
 
 /// The payload's one section.
 pub const SECTION: &str = "film";
@@ -384,8 +385,15 @@ pub struct MergedRender {
 pub fn run_from_description(run: &serde_json::Value) -> Result<RenderRun, String> {
     let r: RenderRun = serde_json::from_value(run.clone())
         .map_err(|e| format!("bad render run description: {e}"))?;
-    if r.spp == 0 || r.resolution.contains(&0) {
-        return Err("bad render run description: no samples or no pixels".to_string());
+    check_spp(r.spp).map_err(|e| format!("bad render run description: {e}"))?;
+    if r.resolution
+        .iter()
+        .any(|side| !(1..=MAX_RESOLUTION).contains(side))
+    {
+        return Err(format!(
+            "bad render run description: resolution {}x{}, expected 1 to {MAX_RESOLUTION} pixels a side",
+            r.resolution[0], r.resolution[1]
+        ));
     }
     if r.pass_spp != PASS_SPP {
         return Err(format!(
@@ -411,6 +419,18 @@ pub fn merge(partials: &[Partial], order: &[usize]) -> Result<MergedRender, Shar
     let run = run_from_description(&first.header.run)
         .map_err(|e| ShardError::Refused(format!("{}: {e}", first.path.display())))?;
     let [width, height] = run.resolution;
+    // The film is allocated only for a layout that a partial holding passes has a film
+    // of: then the files' bytes, not a header's claim, bound the memory.
+    let layout = record_bytes(width, height);
+    if !order.iter().any(|&i| {
+        let h = &partials[i].header;
+        h.chunks.start < h.chunks.end && h.payload.record_bytes == layout
+    }) {
+        return Err(ShardError::Refused(format!(
+            "{}: cannot merge: no partial holds a film of this render's layout ({width}x{height})",
+            first.path.display()
+        )));
+    }
     let mut film = Film::new(width, height, run.spp, run.seed);
     let mut seconds = 0.0;
     for &i in order {

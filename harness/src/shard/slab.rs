@@ -127,18 +127,22 @@ pub fn run_from_description(run: &serde_json::Value) -> Result<(SlabConfig, Vec<
         .iter()
         .map(|k| parse_method(k).ok_or_else(|| format!("bad slab run description: method {k:?}")))
         .collect::<Result<Vec<_>, _>>()?;
-    if methods.is_empty() || text.bins == 0 || text.photons == 0 || !dr.is_finite() || dr <= 0.0 {
-        return Err("bad slab run description: no methods, rings or photons".to_string());
+    if methods.is_empty() || text.photons == 0 || text.max_events == 0 {
+        return Err("bad slab run description: no methods, photons or events".to_string());
     }
+    let rings = Rings {
+        dr,
+        bins: text.bins,
+    };
+    rings
+        .check()
+        .map_err(|e| format!("bad slab run description: {e}"))?;
     Ok((
         SlabConfig {
             medium,
             photons: text.photons,
             seed: text.seed,
-            rings: Rings {
-                dr,
-                bins: text.bins,
-            },
+            rings,
             max_events: text.max_events,
         },
         methods,
@@ -397,6 +401,20 @@ pub fn merge(
         .ok_or_else(|| ShardError::Refused("cannot merge: no partial files given".to_string()))?;
     let (config, methods) = run_from_description(&first.header.run)
         .map_err(|e| ShardError::Refused(format!("{}: {e}", first.path.display())))?;
+    // The tallies are allocated only for a layout that a partial holding chunks has
+    // records of: then the files' bytes, not a header's claim, bound the memory.
+    let bands = SlabRun::new(&config, Method::MonteCarlo).band_count();
+    let layout = record_bytes(config.rings.bins, bands) as u64;
+    if !order.iter().any(|&i| {
+        let h = &partials[i].header;
+        h.chunks.start < h.chunks.end && h.payload.record_bytes == layout
+    }) {
+        return Err(ShardError::Refused(format!(
+            "{}: cannot merge: no partial holds records of this run's layout ({} rings, {layout} bytes a record)",
+            first.path.display(),
+            config.rings.bins
+        )));
+    }
     let traced = tracing(&methods);
     let runs: Vec<SlabRun> = traced.iter().map(|&m| SlabRun::new(&config, m)).collect();
     let empty = runs.first().map_or_else(

@@ -176,6 +176,12 @@ impl SlabRun {
         }
     }
 
+    /// The acceptance bands a tally of this run sums over.
+    #[must_use]
+    pub fn band_count(&self) -> usize {
+        self.bands.len()
+    }
+
     /// An empty tally of this run's shape.
     #[must_use]
     pub fn empty(&self) -> RadialTally {

@@ -23,6 +23,37 @@ pub struct Rings {
 }
 
 impl Rings {
+    /// The most rings a slab run has (the paper placement costs about two exponentials
+    /// per ring per photon).
+    pub const MAX_BINS: usize = 100_000;
+
+    /// The ring widths a slab run accepts, in the medium's length unit.
+    pub const DR_RANGE: (f64, f64) = (1e-9, 1e9);
+
+    /// Checks the rings: `dr` in [`DR_RANGE`](Self::DR_RANGE), `bins` in
+    /// 1..=[`MAX_BINS`](Self::MAX_BINS).
+    ///
+    /// # Errors
+    /// `invalid dr = X: expected ...` or `invalid bins = N: expected ...`.
+    pub fn check(&self) -> Result<(), String> {
+        if !(self.dr >= Self::DR_RANGE.0 && self.dr <= Self::DR_RANGE.1) {
+            return Err(format!(
+                "invalid dr = {}: expected a ring width from {:e} to {:e}",
+                self.dr,
+                Self::DR_RANGE.0,
+                Self::DR_RANGE.1
+            ));
+        }
+        if !(1..=Self::MAX_BINS).contains(&self.bins) {
+            return Err(format!(
+                "invalid bins = {}: expected an integer from 1 to {}",
+                self.bins,
+                Self::MAX_BINS
+            ));
+        }
+        Ok(())
+    }
+
     /// The inner radius of ring `i`, iΔr (also the outer radius of ring i − 1).
     #[must_use]
     pub fn edge(&self, i: usize) -> f64 {
