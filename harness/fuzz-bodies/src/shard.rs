@@ -139,6 +139,8 @@ seed = 7
 max_events = 200
 "#;
 
+/// A directory of this process for the original partials, which the harness writes as
+/// files.
 fn scratch() -> PathBuf {
     let dir = std::env::temp_dir().join(format!("sss-fuzz-shard-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("a scratch directory");
@@ -220,16 +222,14 @@ enum Merged {
     Render(Film),
 }
 
-/// `sss merge`'s reading and folding, on files with contents `files`: reads each, checks
-/// the set, refuses an incomplete one unless `allow_partial`, and merges by kind.
+/// `sss merge`'s reading and folding, on files with contents `files` (in memory, named
+/// `part-<i>.ssp`): reads each, checks the set, refuses an incomplete one unless
+/// `allow_partial`, and merges by kind.
 fn merge(files: &[Vec<u8>], allow_partial: bool) -> std::result::Result<Merged, ShardError> {
-    let dir = scratch().join("merge");
-    std::fs::create_dir_all(&dir).map_err(|e| ShardError::Io(e.to_string()))?;
+    let name = |i: usize| PathBuf::from(format!("part-{i}.ssp"));
     let mut partials = Vec::with_capacity(files.len());
     for (i, bytes) in files.iter().enumerate() {
-        let path = dir.join(format!("part-{i}.ssp"));
-        std::fs::write(&path, bytes).map_err(|e| ShardError::Io(e.to_string()))?;
-        let mut p = Partial::read(&path)?;
+        let mut p = Partial::parse(&name(i), bytes.clone())?;
         p.drop_payload();
         partials.push(p);
     }
@@ -239,14 +239,22 @@ fn merge(files: &[Vec<u8>], allow_partial: bool) -> std::result::Result<Merged, 
             "cannot merge an incomplete set".to_string(),
         ));
     }
+    let reread = |p: &Partial| {
+        let i = partials
+            .iter()
+            .position(|q| q.path == p.path)
+            .expect("a partial of the set");
+        Partial::parse(&p.path, files[i].clone())
+    };
     match partials[0].header.kind {
-        Kind::Slab => {
-            shard::slab::merge(&partials, &coverage.order).map(|(_, _, r)| Merged::Slab(r))
-        }
-        Kind::Render => {
-            shard::render::merge(&partials, &coverage.order).map(|m| Merged::Render(m.film))
-        }
-        Kind::Other(ref other) => Err(ShardError::Refused(format!("kind {other:?}"))),
+        Kind::Slab => shard::slab::merge_from(&partials, &coverage.order, reread)
+            .map(|(_, _, r)| Merged::Slab(r)),
+        Kind::Render => shard::render::merge_from(&partials, &coverage.order, reread)
+            .map(|m| Merged::Render(m.film)),
+        Kind::Other(ref other) => Err(ShardError::Refused(format!(
+            "{}: cannot merge partials of kind {other:?}",
+            partials[0].path.display()
+        ))),
     }
 }
 

@@ -413,6 +413,20 @@ pub fn run_from_description(run: &serde_json::Value) -> Result<RenderRun, String
 /// [`ShardError::Refused`] if a file changed since it was checked or holds a film that
 /// does not fit its header; [`ShardError::Io`] if it cannot be read again.
 pub fn merge(partials: &[Partial], order: &[usize]) -> Result<MergedRender, ShardError> {
+    merge_from(partials, order, |p| Partial::read(&p.path))
+}
+
+/// [`merge`], reading each partial again with `reread` (given the partial as checked,
+/// without its payload; [`merge`] reads its file). Lets a caller merge partials held in
+/// memory.
+///
+/// # Errors
+/// As [`merge`], and whatever `reread` returns.
+pub fn merge_from(
+    partials: &[Partial],
+    order: &[usize],
+    mut reread: impl FnMut(&Partial) -> Result<Partial, ShardError>,
+) -> Result<MergedRender, ShardError> {
     let first = partials
         .first()
         .ok_or_else(|| ShardError::Refused("cannot merge: no partial files given".to_string()))?;
@@ -458,7 +472,7 @@ pub fn merge(partials: &[Partial], order: &[usize]) -> Result<MergedRender, Shar
         if h.chunks.start == h.chunks.end {
             continue;
         }
-        let full = Partial::read(&checked.path)?;
+        let full = reread(checked)?;
         if full.header != *h || full.trailer != checked.trailer {
             return Err(refuse("changed while it was being merged".to_string()));
         }

@@ -396,6 +396,20 @@ pub fn merge(
     partials: &[Partial],
     order: &[usize],
 ) -> Result<(SlabConfig, Vec<Method>, Vec<SlabResult>), ShardError> {
+    merge_from(partials, order, |p| Partial::read(&p.path))
+}
+
+/// [`merge`], reading each partial again with `reread` (given the partial as checked,
+/// without its payload; [`merge`] reads its file). Lets a caller merge partials held in
+/// memory.
+///
+/// # Errors
+/// As [`merge`], and whatever `reread` returns.
+pub fn merge_from(
+    partials: &[Partial],
+    order: &[usize],
+    mut reread: impl FnMut(&Partial) -> Result<Partial, ShardError>,
+) -> Result<(SlabConfig, Vec<Method>, Vec<SlabResult>), ShardError> {
     let first = partials
         .first()
         .ok_or_else(|| ShardError::Refused("cannot merge: no partial files given".to_string()))?;
@@ -451,7 +465,7 @@ pub fn merge(
         if h.chunks.start == h.chunks.end {
             continue;
         }
-        let full = Partial::read(&checked.path)?;
+        let full = reread(checked)?;
         if full.header != *h || full.trailer != checked.trailer {
             return Err(refuse("changed while it was being merged".to_string()));
         }
