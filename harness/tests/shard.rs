@@ -462,6 +462,29 @@ fn merge_refuses_corrupt_truncated_and_foreign_files() {
     assert_eq!(String::from_utf8_lossy(&out.stderr).lines().count(), 1);
 }
 
+/// Text from a header goes into messages only as one printable line: a header whose text
+/// fields hold control characters is refused when it is read.
+#[test]
+fn merge_refuses_header_text_with_control_characters() {
+    let d = dir("control");
+    let a = shard(&BASE, 0, 2, 0, &d);
+    let b = shard(&BASE, 1, 2, 0, &d);
+    for (i, change) in [
+        |h: &mut sss_harness::shard::Header| h.tool = "sss\n0.1.0".to_string(),
+        |h: &mut sss_harness::shard::Header| h.units.name = "photons\r".to_string(),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let forged = d.join(format!("forged-{i}.sssp"));
+        forge(&b, &forged, change);
+        refused(
+            &merge(&[a.clone(), forged], &[]),
+            "holds the control character",
+        );
+    }
+}
+
 /// As [`refused`], for a merge with `--allow-partial`: its warning line about the
 /// incomplete set may come first, the refusal is the last line.
 fn refused_allowing_partial(out: &Output, needle: &str) {

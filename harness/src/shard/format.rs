@@ -137,12 +137,28 @@ pub fn units_in(range: &Range<u64>, total: u64, size: u64) -> u64 {
 }
 
 impl Header {
-    /// Checks that the header agrees with itself: a valid shard, the chunk range of that
-    /// shard, the unit counts and the payload shape of that range.
+    /// Checks that the header agrees with itself: text fields of one printable line, a
+    /// valid shard, the chunk range of that shard, the unit counts and the payload shape
+    /// of that range.
     ///
     /// # Errors
     /// One line saying what disagrees.
     pub fn check(&self) -> Result<(), String> {
+        // The text fields go into messages: one printable line each.
+        for (field, text) in [
+            ("tool", self.tool.as_str()),
+            ("kind", self.kind.name()),
+            ("command", self.command.as_str()),
+            ("run_hash", self.run_hash.as_str()),
+            ("units.name", self.units.name.as_str()),
+        ] {
+            if let Some(c) = text.chars().find(|c| c.is_control()) {
+                return Err(format!(
+                    "{field} holds the control character {:?}: expected one line of text",
+                    c
+                ));
+            }
+        }
         let s = self.shard;
         if s.count == 0 || s.index >= s.count {
             return Err(format!("shard {s} is not I/N with 0 <= I < N"));
