@@ -137,3 +137,38 @@ fn invalid_experiment_options_are_one_line_errors() {
     assert_one_line_error(&["wedge", "--ratio", "nan"], "ratio");
     assert_one_line_error(&["wedge", "--plot", "w.jpg"], "plot");
 }
+
+/// The surface the walk sees is the transformed mesh: a scale or translation that
+/// overflows its coordinates or collapses its triangles is an error naming both.
+#[test]
+fn a_transformed_mesh_must_stay_finite_and_closed() {
+    let scene = |surface: &str| {
+        format!(
+            "[camera]\nkind = \"pinhole\"\nfov_deg = 30\nup = [0, 1, 0]\nposition = [0, 6, 24]\nlook_at = [0, 4, 0]\nresolution = [4, 4]\n\
+             [[light]]\nkind = \"directional\"\ndirection = [0, -1, 0]\nirradiance = 1\n\
+             [surface]\nkind = \"mesh\"\nbuiltin = \"bunny\"\n{surface}\n\
+             [material]\nsigma_a = 0.01\nsigma_s = 1\n"
+        )
+    };
+    for (surface, words) in [
+        ("scale = 3e38", "scale = 3e38"),
+        (
+            "translate = [3.4e38, 0, 0]",
+            "translate = [3.4e38, 0.0, 0.0]",
+        ),
+        ("scale = 1e-40", "scale = 1e-40"),
+        ("scale = 1e19", "reaches"),
+        ("scale = 1e-20", "spans"),
+    ] {
+        let err = sss_harness::scene::parse_scene("t.toml", &scene(surface))
+            .err()
+            .unwrap_or_else(|| panic!("{surface} accepted"));
+        assert!(
+            err.0.starts_with("t.toml: mesh after surface") && err.0.contains(words),
+            "{surface}: {}",
+            err.0
+        );
+        assert!(!err.0.contains('\n'), "{}", err.0);
+    }
+    assert!(sss_harness::scene::parse_scene("t.toml", &scene("scale = 2")).is_ok());
+}

@@ -21,6 +21,11 @@ use crate::render::{
     Camera, Gloss, Light, Lights, Material, Occluder, Projection, RenderSettings, Scene,
 };
 
+/// The smallest span and the largest reach from the origin of a mesh surface after its
+/// scale and translation, in scene units: their squares, which the geometric queries
+/// compare, stay normal f32 numbers (about 1.2e-38 to 3.4e38).
+pub const MESH_SPAN: (f32, f32) = (1e-18, 1e18);
+
 /// A one-line error with the file's name in front.
 fn bad(file: &str, message: impl std::fmt::Display) -> String {
     format!("{file}: {message}")
@@ -333,6 +338,28 @@ fn mesh_surface(
         }
     };
     mesh.transform(scale as f32, translation);
+    // A scale or translation can overflow the coordinates or collapse the triangles:
+    // the surface the walk sees is the transformed one.
+    mesh.validate(name).map_err(|e| {
+        bad(
+            name,
+            format!("mesh after surface scale = {scale:e} and translate = {translate:?}: {e}"),
+        )
+    })?;
+    // Squared lengths must stay normal f32 numbers for the geometric queries: the mesh
+    // spans at least MESH_SPAN.0 and reaches at most MESH_SPAN.1 from the origin.
+    let bounds = mesh.bounds();
+    let span = bounds.diagonal();
+    let reach = bounds.min.abs().max(bounds.max.abs()).max_element();
+    if !(span >= MESH_SPAN.0 && reach <= MESH_SPAN.1) {
+        return Err(bad(
+            name,
+            format!(
+                "mesh after surface scale = {scale:e} and translate = {translate:?} spans {span:e} units and reaches {reach:e} from the origin: expected a span of at least {:e} and a reach of at most {:e} units",
+                MESH_SPAN.0, MESH_SPAN.1
+            ),
+        ));
+    }
     let geometry = if nearest_vertex {
         MeshGeometry::with_vertex_distance(&mesh)
     } else {
