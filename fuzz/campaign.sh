@@ -26,7 +26,7 @@ targets=("$@")
 [ ${#targets[@]} -gt 0 ] || mapfile -t targets < <(cargo +nightly fuzz list)
 cargo +nightly fuzz build -O || exit 1
 mkdir -p corpus logs
-(cd .. && cargo run -q --release -p sss-fuzz-bodies --example seed -- fuzz/corpus) || exit 1
+(cd .. && cargo run -q -p sss-fuzz-bodies --example seed -- fuzz/corpus) || exit 1
 sysroot="$(rustc +nightly --print sysroot)"
 llvm_cov="$(find "$sysroot" -name llvm-cov -type f | head -1)"
 tsv=logs/campaign.tsv
