@@ -12,7 +12,8 @@
 #
 #     target  runs  seconds  exec_per_s  peak_rss_mb  corpus  result  lines_covered  of_lines  files
 #
-# A crash, timeout or out-of-memory leaves its input in fuzz/artifacts/<target>/ and the
+# With MAX_SECONDS set, a target also stops after that many seconds (its row gives the
+# executions it reached). A crash, timeout or out-of-memory leaves its input in fuzz/artifacts/<target>/ and the
 # run goes on with the next target; the exit status is 1 if any target failed. Needs the
 # nightly toolchain with llvm-tools-preview (installed here if missing).
 set -uo pipefail
@@ -49,7 +50,9 @@ for t in "${targets[@]}"; do
     [ -d "regressions/$t" ] && cp -n regressions/"$t"/* "corpus/$t/" 2>/dev/null
     log="logs/campaign-$t.log"
     start=$(date +%s)
-    cargo +nightly fuzz run -O "$t" "corpus/$t" -- -runs="$runs" -seed=1 -timeout=10 \
+    cap=()
+    [ -n "${MAX_SECONDS:-}" ] && cap=(-max_total_time="$MAX_SECONDS")
+    cargo +nightly fuzz run -O "$t" "corpus/$t" -- -runs="$runs" "${cap[@]}" -seed=1 -timeout=10 \
         -rss_limit_mb=2048 -malloc_limit_mb=2048 -print_final_stats=1 -close_fd_mask=1 >"$log" 2>&1
     rc=$?
     seconds=$(( $(date +%s) - start ))
