@@ -27,6 +27,7 @@ use std::sync::Mutex;
 
 use peak_alloc::PeakAlloc;
 
+pub mod capi;
 pub mod seeds;
 
 /// The counting allocator under every binary that links this crate.
@@ -40,7 +41,14 @@ static MEASURE: Mutex<()> = Mutex::new(());
 pub type Body = fn(&[u8]);
 
 /// Every target, by its name in `fuzz/Cargo.toml`, with its body.
-pub const TARGETS: &[(&str, Body)] = &[];
+pub const TARGETS: &[(&str, Body)] = &[
+    ("capi_medium", capi::medium),
+    ("capi_dipole", capi::dipole),
+    ("capi_stream", capi::stream),
+    ("capi_misc", capi::misc),
+    ("capi_walk", capi::walk),
+    ("capi_eye", capi::eye),
+];
 
 /// An upper bound on the heap one call may hold at its peak: `fixed + per_byte × len` bytes
 /// for an input of `len` bytes.
@@ -65,7 +73,9 @@ impl Budget {
     /// # Panics
     /// If the bound is exceeded; `what` names the call in the message.
     pub fn check<T>(self, what: &str, len: usize, call: impl FnOnce() -> T) -> T {
-        let guard = MEASURE.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let guard = MEASURE
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         let before = HEAP.current_usage();
         HEAP.reset_peak_usage();
         let result = call();

@@ -79,6 +79,8 @@ extern crate std;
 
 mod dipole;
 mod eye;
+#[cfg(all(feature = "fuzz-bodies", not(target_os = "none")))]
+pub mod fuzz_bodies;
 #[cfg(feature = "golden")]
 mod golden;
 mod medium;
