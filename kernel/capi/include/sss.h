@@ -711,6 +711,9 @@ SssStatus sss_eye_walk(const struct SssMedium *medium,
 // The radiance that leaves the medium, `directional / η² + diffuse`, for an eye walk in
 // a medium of relative index `eta` (finite, > 0), written to `*out`.
 //
+// `directional` and `diffuse` must be finite, as in every summary a walk writes: a NaN
+// one is `SSS_ERR_NAN`, an infinite one `SSS_ERR_DOMAIN` (nothing written).
+//
 // # Safety
 // `summary` is NULL or readable as an `SssEyeSummary`; `out` is NULL or writable as a
 // `double`.
@@ -933,6 +936,9 @@ SssStatus sss_photon_walk(const struct SssMedium *medium,
 
 // `incident − (exited + absorbed + dipole + truncated + roulette)`, 0 to rounding,
 // written to `*out`.
+//
+// Every field must be finite, as in every ledger a walk writes: a NaN one is
+// `SSS_ERR_NAN`, an infinite one `SSS_ERR_DOMAIN` (nothing written).
 //
 // # Safety
 // `ledger` is NULL or readable as an `SssLedger`; `out` is NULL or writable as a `double`.

@@ -20,7 +20,7 @@ use crate::ptr;
 use crate::status::{SssStatus, SSS_ERR_DOMAIN, SSS_ERR_NULL, SSS_ERR_SIZE, SSS_OK};
 use crate::stream::{SharedStream, SssStream};
 use crate::surface::{fault, AnySurface, SssSurface};
-use crate::types::SssVec3;
+use crate::types::{check_f32, check_f64, SssVec3};
 use crate::walk::{
     read_inputs, walk_status, SssPathStart, SssTally, SssWalkConfig, SssWalkSummary, WalkInputs,
 };
@@ -381,6 +381,9 @@ pub unsafe extern "C" fn sss_eye_walk(
 /// The radiance that leaves the medium, `directional / η² + diffuse`, for an eye walk in
 /// a medium of relative index `eta` (finite, > 0), written to `*out`.
 ///
+/// `directional` and `diffuse` must be finite, as in every summary a walk writes: a NaN
+/// one is `SSS_ERR_NAN`, an infinite one `SSS_ERR_DOMAIN` (nothing written).
+///
 /// # Safety
 /// `summary` is NULL or readable as an `SssEyeSummary`; `out` is NULL or writable as a
 /// `double`.
@@ -397,7 +400,11 @@ pub unsafe extern "C" fn sss_eye_radiance(
     let Some(s) = (unsafe { ptr::read(summary) }) else {
         return SSS_ERR_NULL;
     };
-    if let Err(status) = crate::types::check_f32(eta, eta.is_finite() && eta > 0.0) {
+    let (d, u) = (s.directional, s.diffuse);
+    let check = check_f64(d, d.is_finite())
+        .and(check_f64(u, u.is_finite()))
+        .and(check_f32(eta, eta.is_finite() && eta > 0.0));
+    if let Err(status) = check {
         return status;
     }
     let kernel = EyeSummary {

@@ -22,7 +22,7 @@ use crate::status::{
 };
 use crate::stream::{load, store, SssStream};
 use crate::surface::SssSurface;
-use crate::types::{check_f32, check_finite, check_unit, SssSurfacePoint, SssVec3};
+use crate::types::{check_f32, check_f64, check_finite, check_unit, SssSurfacePoint, SssVec3};
 
 /// [`SssWalkConfig::method`]: pure Monte Carlo.
 pub const SSS_METHOD_MONTE_CARLO: u32 = 0;
@@ -492,6 +492,9 @@ pub unsafe extern "C" fn sss_photon_walk(
 /// `incident − (exited + absorbed + dipole + truncated + roulette)`, 0 to rounding,
 /// written to `*out`.
 ///
+/// Every field must be finite, as in every ledger a walk writes: a NaN one is
+/// `SSS_ERR_NAN`, an infinite one `SSS_ERR_DOMAIN` (nothing written).
+///
 /// # Safety
 /// `ledger` is NULL or readable as an `SssLedger`; `out` is NULL or writable as a `double`.
 #[no_mangle]
@@ -506,6 +509,18 @@ pub unsafe extern "C" fn sss_ledger_imbalance(
     let Some(l) = (unsafe { ptr::read(ledger) }) else {
         return SSS_ERR_NULL;
     };
+    for x in [
+        l.incident,
+        l.exited,
+        l.absorbed,
+        l.dipole,
+        l.truncated,
+        l.roulette,
+    ] {
+        if let Err(status) = check_f64(x, x.is_finite()) {
+            return status;
+        }
+    }
     let kernel = Ledger {
         incident: l.incident,
         exited: l.exited,

@@ -1,0 +1,81 @@
+//! The bugs the fuzz targets `fuzz/fuzz_targets/capi_*.rs` found, one named test each
+//! (their inputs are in `fuzz/regressions/capi_*/`, replayed by `sss-fuzz-bodies`).
+
+use sss_capi::*;
+
+fn ledger() -> SssLedger {
+    SssLedger {
+        incident: 1.0,
+        exited: 0.25,
+        absorbed: 0.5,
+        dipole: 0.125,
+        truncated: 0.0,
+        roulette: 0.125,
+    }
+}
+
+/// `sss_ledger_imbalance` answered `SSS_OK` with a NaN (or an infinity) for a ledger with
+/// a NaN or infinite field; such a ledger is outside the domain (target `capi_misc`).
+#[test]
+fn ledger_imbalance_refuses_non_finite_fields() {
+    let mut out = 7.0_f64;
+    // SAFETY: live locals.
+    assert_eq!(unsafe { sss_ledger_imbalance(&ledger(), &mut out) }, SSS_OK);
+    assert_eq!(out, 0.0);
+    for field in 0..6 {
+        for (value, status) in [
+            (f64::NAN, SSS_ERR_NAN),
+            (f64::INFINITY, SSS_ERR_DOMAIN),
+            (f64::NEG_INFINITY, SSS_ERR_DOMAIN),
+        ] {
+            let mut l = ledger();
+            let slot = match field {
+                0 => &mut l.incident,
+                1 => &mut l.exited,
+                2 => &mut l.absorbed,
+                3 => &mut l.dipole,
+                4 => &mut l.truncated,
+                _ => &mut l.roulette,
+            };
+            *slot = value;
+            let mut out = 7.0_f64;
+            // SAFETY: live locals.
+            let s = unsafe { sss_ledger_imbalance(&l, &mut out) };
+            assert_eq!(s, status, "field {field} = {value}");
+            assert_eq!(out, 7.0, "written on error");
+        }
+    }
+}
+
+/// `sss_eye_radiance` answered `SSS_OK` with a NaN for a summary whose `directional` or
+/// `diffuse` is NaN (target `capi_misc`).
+#[test]
+fn eye_radiance_refuses_non_finite_parts() {
+    let good = SssEyeSummary {
+        directional: 0.5,
+        diffuse: 0.25,
+        ..SssEyeSummary::default()
+    };
+    let mut out = 7.0_f64;
+    // SAFETY: live locals.
+    assert_eq!(unsafe { sss_eye_radiance(&good, 1.0, &mut out) }, SSS_OK);
+    assert_eq!(out, 0.75);
+    for (value, status) in [
+        (f64::NAN, SSS_ERR_NAN),
+        (f64::INFINITY, SSS_ERR_DOMAIN),
+        (f64::NEG_INFINITY, SSS_ERR_DOMAIN),
+    ] {
+        for which in 0..2 {
+            let mut s = good;
+            if which == 0 {
+                s.directional = value;
+            } else {
+                s.diffuse = value;
+            }
+            let mut out = 7.0_f64;
+            // SAFETY: live locals.
+            assert_eq!(unsafe { sss_eye_radiance(&s, 1.3, &mut out) }, status);
+            assert_eq!(out, 7.0, "written on error");
+        }
+    }
+}
