@@ -105,7 +105,30 @@ pub fn refract(d: Vec3, n: Vec3, eta: f32) -> Option<Vec3> {
     if terms.reflectance >= 1.0 && terms.cos_t == 0.0 {
         return None;
     }
-    Some(transmitted(d, n_i, cos_i, eta, terms.cos_t))
+    let t = transmitted(d, n_i, cos_i, eta, terms.cos_t);
+    if libm::fabsf(t.length_squared() - 1.0) <= REFRACT_NORM2_TOLERANCE {
+        return Some(t);
+    }
+    Some(transmitted_far(d, n_i, cos_i, eta, terms.cos_t))
+}
+
+/// How far from 1 |t|² of [`transmitted`] may be before [`refract`] recomputes `t` with
+/// [`transmitted_far`]: ten times the rounding of the formula at realistic η, reached only
+/// for η below about 1/400, where `d/η` and `(cos_i/η) n_i` cancel.
+const REFRACT_NORM2_TOLERANCE: f32 = 1e-5;
+
+/// The refracted direction for an extreme η, without the cancellation of [`transmitted`]:
+/// `t = d_t/η − cos_t n_i` with `d_t = d + cos_i n_i` the tangential part of `d`,
+/// normalised; `−n_i` (straight in) if that is not finite or zero (the tangential part
+/// is rounding noise beside a vanishing η).
+fn transmitted_far(d: Vec3, n_i: Vec3, cos_i: f32, eta: f32, cos_t: f32) -> Vec3 {
+    let t = (d + n_i * cos_i) / eta - n_i * cos_t;
+    let len = t.length();
+    if len.is_finite() && len > 0.0 {
+        t / len
+    } else {
+        -n_i
+    }
 }
 
 /// The refracted direction `t = d/η + (cos_i/η − cos_t) n_i` for Fresnel terms already

@@ -79,3 +79,74 @@ fn eye_radiance_refuses_non_finite_parts() {
         }
     }
 }
+
+fn is_unit(v: SssVec3) -> bool {
+    ((v.x * v.x + v.y * v.y + v.z * v.z) - 1.0).abs() <= 1e-6
+}
+
+/// `sss_pencil_beam` and `sss_refract_in` answered a zero (or far from unit) direction for
+/// η below about 1/400, where the kernel's refraction formula cancelled (target
+/// `capi_misc`); the kernel's `fresnel::refract` now recomputes such a direction without
+/// the cancellation.
+#[test]
+fn pencil_beam_and_refract_in_give_a_unit_direction_for_extreme_eta() {
+    let normal = SssVec3 {
+        x: 0.0,
+        y: 0.0,
+        z: 1.0,
+    };
+    for eta in [
+        1e-45_f32,
+        1e-30,
+        3e-8,
+        1e-7,
+        1e-4,
+        2e-3,
+        1e-2,
+        0.5,
+        1.33,
+        1e4,
+        1e30,
+        f32::MAX,
+    ] {
+        let mut start = SssPathStart {
+            entry: SssSurfacePoint::default(),
+            direction: SssVec3::default(),
+            weight: -1.0,
+        };
+        let mut specular = -1.0_f32;
+        // SAFETY: live locals.
+        assert_eq!(
+            unsafe { sss_pencil_beam(eta, &mut start, &mut specular) },
+            SSS_OK
+        );
+        assert!(is_unit(start.direction), "eta {eta}: {start:?}");
+        assert!(start.direction.z < 0.0, "eta {eta}: {start:?}");
+        for incident in [
+            SssVec3 {
+                x: 0.0,
+                y: 0.0,
+                z: -1.0,
+            },
+            SssVec3 {
+                x: 0.6,
+                y: 0.0,
+                z: -0.8,
+            },
+            SssVec3 {
+                x: 1e-4,
+                y: 0.0,
+                z: -1.0,
+            },
+        ] {
+            let mut r = SssRefraction::default();
+            // SAFETY: live locals.
+            assert_eq!(
+                unsafe { sss_refract_in(incident, normal, eta, &mut r) },
+                SSS_OK
+            );
+            assert!(is_unit(r.direction), "eta {eta}, {incident:?}: {r:?}");
+            assert!(r.direction.z < 0.0, "eta {eta}, {incident:?}: {r:?}");
+        }
+    }
+}
