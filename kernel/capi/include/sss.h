@@ -980,8 +980,9 @@ SssStatus sss_unit_or_z(struct SssVec3 v, struct SssVec3 *out);
 // `out` is NULL or writable as a `float`.
 SssStatus sss_fresnel_transmittance(float eta, float cos_i, float *out);
 
-// e^(−σt t), the probability of a free flight longer than `t` (1 for t ≤ 0), for
-// `sigma_t` finite and ≥ 0 and `t` not NaN, written to `*out`.
+// e^(−σt t), the probability of a free flight longer than `t` (1 for t ≤ 0, and for
+// σt = 0 at any t, +∞ included), for `sigma_t` finite and ≥ 0 and `t` not NaN, written to
+// `*out`.
 //
 // # Safety
 // `out` is NULL or writable as a `float`.

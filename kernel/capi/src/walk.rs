@@ -638,8 +638,9 @@ pub unsafe extern "C" fn sss_fresnel_transmittance(
     SSS_OK
 }
 
-/// e^(−σt t), the probability of a free flight longer than `t` (1 for t ≤ 0), for
-/// `sigma_t` finite and ≥ 0 and `t` not NaN, written to `*out`.
+/// e^(−σt t), the probability of a free flight longer than `t` (1 for t ≤ 0, and for
+/// σt = 0 at any t, +∞ included), for `sigma_t` finite and ≥ 0 and `t` not NaN, written to
+/// `*out`.
 ///
 /// # Safety
 /// `out` is NULL or writable as a `float`.
@@ -652,7 +653,13 @@ pub unsafe extern "C" fn sss_transmittance(sigma_t: f32, t: f32, out: *mut f32) 
     if let Err(status) = check {
         return status;
     }
+    // σt = 0 is no extinction at any distance: 1, where the kernel's exp(−0 · ∞) is NaN.
+    let value = if sigma_t == 0.0 {
+        1.0
+    } else {
+        transmittance(sigma_t, t)
+    };
     // SAFETY: `out` is usable (checked) and writable (contract).
-    unsafe { ptr::write(out, transmittance(sigma_t, t)) };
+    unsafe { ptr::write(out, value) };
     SSS_OK
 }

@@ -150,3 +150,22 @@ fn pencil_beam_and_refract_in_give_a_unit_direction_for_extreme_eta() {
         }
     }
 }
+
+/// `sss_transmittance(0, +∞)` answered `SSS_OK` with NaN (0 · ∞ in the exponent): no
+/// extinction transmits everything, at any distance (target `capi_misc`).
+#[test]
+fn transmittance_without_extinction_is_one_at_infinity() {
+    for (sigma_t, t, want) in [
+        (0.0_f32, f32::INFINITY, 1.0_f32),
+        (-0.0, f32::INFINITY, 1.0),
+        (0.0, f32::MAX, 1.0),
+        (1.0, f32::INFINITY, 0.0),
+        (f32::MAX, f32::INFINITY, 0.0),
+        (0.0, f32::NEG_INFINITY, 1.0),
+    ] {
+        let mut out = f32::NAN;
+        // SAFETY: a live local.
+        assert_eq!(unsafe { sss_transmittance(sigma_t, t, &mut out) }, SSS_OK);
+        assert_eq!(out, want, "T({sigma_t}, {t})");
+    }
+}
