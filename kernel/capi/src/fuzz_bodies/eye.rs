@@ -8,8 +8,8 @@ use sss_kernel::Vec3;
 
 use super::medium::expected;
 use super::walk::{
-    check_honest, check_summary, check_switch, code, walk_args, walk_expect, Host, WalkArgs,
-    WalkBufs,
+    bounded, check_honest, check_summary, check_switch, code, walk_args, walk_expect, Host,
+    WalkArgs, WalkBufs,
 };
 use super::{finite_nonneg, Buf, Bytes, Expect, Mode};
 use crate::eye::{
@@ -477,7 +477,9 @@ pub fn eye(data: &[u8]) {
     assert_eq!(s, SSS_OK, "sss_eye_radiance of a walk's summary");
     finite_nonneg("radiance", radiance);
 
-    if let (Some(shape), true, Table::Current(t, Mode::Valid)) = (a.shape, honest_light, table) {
+    if let (Some(shape), true, true, Table::Current(t, Mode::Valid)) =
+        (a.shape, honest_light, bounded(&a), table)
+    {
         if a.surface.kind == SSS_SURFACE_CALLBACKS
             && t.size as usize == core::mem::size_of::<SssEyeCallbacks>()
         {

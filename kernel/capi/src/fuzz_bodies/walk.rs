@@ -291,7 +291,8 @@ unsafe extern "C" fn on_switch(user: *mut c_void, source: *const SssIsotropicSou
     // SAFETY: `source` is the library's live source for the call (the callback's contract).
     let s = unsafe { source.read() };
     host.weight(s.weight, "switch: weight");
-    host.flag(!(s.depth.is_finite() && s.depth > 0.0), "switch: depth");
+    host.flag(!(s.depth > 0.0), "switch: depth");
+    host.flag_geometry(!s.depth.is_finite(), "switch: depth not finite");
     host.flag(s.events < 1, "switch: before the second event");
     host.flag(!s.normal.is_unit(), "switch: normal not unit");
     host.flag_geometry(
@@ -786,14 +787,17 @@ fn run<'d>(
 ///   event, one of exit, switch and truncation, and exactly the one the outcome names
 ///   (when its callback is set); a documented outcome, consistent with the method and the
 ///   absorption;
-/// * every weight a tally callback receives is finite and ≥ 0; with an honest host every
-///   point and direction is finite, directions unit, switched sources deep and with a
-///   unit normal;
+/// * every weight a tally callback receives is finite and ≥ 0, every direction unit,
+///   every switched source at a depth > 0, after its second event and with a unit
+///   normal; with an honest host, a start on its shape and a mean free path of at most
+///   1000, every point and every source depth is finite (a longer path may overflow f32,
+///   which the kernel's own fuzz bodies avoid with bounded media);
 /// * the ledger's fields finite (≥ 0 but the roulette's), `incident` the start weight,
 ///   and `sss_ledger_imbalance` within f64 rounding of the steps taken;
 /// * the same inputs give the same status, summary, stream and callback counts; an honest
-///   host gives the same bits as the built-in surface of its shape;
-/// * for a switched path, `sss_dipole_corrected` of its depth succeeds.
+///   host (start on its shape, mean free path at most 1000) gives `SSS_OK` and the same
+///   bits as the built-in surface of its shape;
+/// * for a switched path, `sss_dipole_corrected` of its source's depth succeeds.
 pub fn walk(data: &[u8]) {
     let mut b = Bytes::new(data);
     let a = walk_args(&mut b, core::ptr::null_mut());
@@ -845,7 +849,7 @@ pub fn walk(data: &[u8]) {
     check_summary("sss_photon_walk", &a, &summary, &host, status);
     check_honest("sss_photon_walk", &a, &host);
     check_switch("sss_photon_walk", &a, &host, summary.outcome);
-    if let Some(shape) = a.shape {
+    if let (Some(shape), true) = (a.shape, bounded(&a)) {
         if a.surface.kind == SSS_SURFACE_CALLBACKS {
             assert_eq!(
                 status, SSS_OK,
@@ -875,18 +879,29 @@ pub fn walk(data: &[u8]) {
     }
 }
 
-/// With an honest host and a start on its shape: every point passed was finite.
+/// With an honest host, a start on its shape and a mean free path of at most 1000 (so that
+/// no flight overflows f32 within [`MAX_EVENTS`] events): every point passed was finite.
 pub(crate) fn check_honest(what: &str, a: &WalkArgs, host: &Host) {
-    if a.shape.is_some() && a.honest_start && a.medium_mode == Mode::Valid {
+    if bounded(a) {
         if let Some(g) = host.geometry {
             panic!("{what}: an honest callback received {g}");
         }
     }
 }
 
+/// Whether the host is honest, the start on its shape and the mean free path at most 1000
+/// (no flight overflows f32 within [`MAX_EVENTS`] events).
+pub(crate) fn bounded(a: &WalkArgs) -> bool {
+    a.shape.is_some() && a.honest_start && expected(&a.medium).is_ok_and(|m| m.sigma_t() >= 1e-3)
+}
+
 /// For a switched path whose source was reported: its corrected pair exists.
 pub(crate) fn check_switch(what: &str, a: &WalkArgs, host: &Host, outcome: u32) {
     if outcome != SSS_OUTCOME_SWITCHED || host.counts.switch == 0 {
+        return;
+    }
+    if !host.source_depth.is_finite() && !bounded(a) {
+        // An overflowed path (see `bounded`).
         return;
     }
     let mut pair = core::mem::MaybeUninit::uninit();
