@@ -124,7 +124,7 @@ pub fn dipole(data: &[u8]) {
     // R_d(r).
     let (r, mode) = (radius(&mut b), b.mode());
     let expect = base.ptr(mode).f32(r, r >= 0.0);
-    // SAFETY (every call of this body): each pointer comes from a `Buf`, NULL, misaligned
+    // SAFETY: each pointer comes from a `Buf`, NULL, misaligned
     // (the function checks) or valid for its type.
     let (s, out) = twice("sss_dipole_rd", expect, mode, |o| unsafe {
         sss_dipole_rd(med().cptr(), r, o.ptr())
@@ -271,6 +271,7 @@ pub fn dipole(data: &[u8]) {
         "sss_pair_eval",
         base.ptr(mode).f64(r, r >= 0.0),
         mode,
+        // SAFETY: see above: each pointer is NULL, misaligned (the function checks) or valid.
         |o| unsafe { sss_pair_eval(input().cptr(), r, o.ptr()) },
     );
     if s == SSS_OK {
@@ -311,6 +312,7 @@ pub fn dipole(data: &[u8]) {
         "sss_pair_cdf",
         base.ptr(mode).f64(r, r >= 0.0),
         mode,
+        // SAFETY: see above: each pointer is NULL, misaligned (the function checks) or valid.
         |o| unsafe { sss_pair_cdf(input().cptr(), r, o.ptr()) },
     );
     if s == SSS_OK {

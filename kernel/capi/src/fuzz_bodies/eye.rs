@@ -136,7 +136,7 @@ fn push(host: &mut Host, hits: *mut SssHitList, hit: SssSurfacePoint, length: f3
 /// kept + dropped = accepted, `_get` past the end `SSS_ERR_DOMAIN` (output untouched), a
 /// NULL output `SSS_ERR_NULL`.
 fn read_back(host: &mut Host, hits: *mut SssHitList, accepted: u32, extra: u32) {
-    // SAFETY (every call here): `hits` is the live list of the running callback; the
+    // SAFETY: `hits` is the live list of the running callback; the
     // outputs are live locals or NULL.
     let (len, dropped) = unsafe { (sss_hit_list_len(hits), sss_hit_list_dropped(hits)) };
     host.flag(

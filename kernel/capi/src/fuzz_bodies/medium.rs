@@ -367,6 +367,7 @@ pub fn medium(data: &[u8]) {
         let mut error = Buf::out(error_mode);
         // SAFETY: every buffer is NULL, misaligned or valid for its type.
         let status =
+            // SAFETY: see above: each pointer is NULL, misaligned (the function checks) or valid.
             unsafe { sss_medium_with_core_depth_factor(input.cptr(), k, out.ptr(), error.ptr()) };
         Made { status, out, error }
     };
@@ -400,6 +401,7 @@ pub fn medium(data: &[u8]) {
         let mut error = Buf::out(error_mode);
         // SAFETY: every buffer is NULL, misaligned or valid for its type.
         let status =
+            // SAFETY: see above: each pointer is NULL, misaligned (the function checks) or valid.
             unsafe { sss_medium_with_diffuse_fresnel(input.cptr(), code, out.ptr(), error.ptr()) };
         Made { status, out, error }
     };

@@ -127,7 +127,7 @@ pub fn misc(data: &[u8]) {
         method > SSS_METHOD_HYBRID_NEAREST,
         crate::status::SSS_ERR_DOMAIN,
     );
-    // SAFETY (every call in this body): each pointer comes from a `Buf`, NULL, misaligned
+    // SAFETY: each pointer comes from a `Buf`, NULL, misaligned
     // (the function checks) or valid for its type.
     let (s, out) = twice("sss_walk_config_default", expect, mode, |o| unsafe {
         sss_walk_config_default(method, o.ptr())
@@ -165,6 +165,7 @@ pub fn misc(data: &[u8]) {
         .fold(Expect::new().ptr(in_mode).ptr(mode), |e, &x| {
             e.f64(x, x.is_finite())
         });
+    // SAFETY: see above: each pointer is NULL, misaligned (the function checks) or valid.
     let (s, out) = twice("sss_ledger_imbalance", expect, mode, |o| unsafe {
         sss_ledger_imbalance(Buf::input(in_mode, ledger).cptr(), o.ptr())
     });
@@ -191,6 +192,7 @@ pub fn misc(data: &[u8]) {
         .unit(incident)
         .unit(normal)
         .f32(eta, eta.is_finite() && eta > 0.0);
+    // SAFETY: see above: each pointer is NULL, misaligned (the function checks) or valid.
     let (s, out) = twice("sss_refract_in", expect, mode, |o| unsafe {
         sss_refract_in(incident, normal, eta, o.ptr())
     });
@@ -223,6 +225,7 @@ pub fn misc(data: &[u8]) {
         .f32(eta, eta.is_finite() && eta > 0.0);
     let beam = || {
         let (mut out, mut spec) = (Buf::out(mode), Buf::out(spec_mode));
+        // SAFETY: see above: each pointer is NULL, misaligned (the function checks) or valid.
         let s = unsafe { sss_pencil_beam(eta, out.ptr(), spec.ptr()) };
         (s, out, spec)
     };
@@ -272,6 +275,7 @@ pub fn misc(data: &[u8]) {
         "sss_unit_or_z",
         Expect::new().ptr(mode).finite(v),
         mode,
+        // SAFETY: see above: each pointer is NULL, misaligned (the function checks) or valid.
         |o| unsafe { sss_unit_or_z(v, o.ptr()) },
     );
     if s == SSS_OK {
@@ -285,6 +289,7 @@ pub fn misc(data: &[u8]) {
         .ptr(mode)
         .f32(eta, eta.is_finite() && eta > 0.0)
         .f32(cos_i, (0.0..=1.0).contains(&cos_i));
+    // SAFETY: see above: each pointer is NULL, misaligned (the function checks) or valid.
     let (s, out) = twice("sss_fresnel_transmittance", expect, mode, |o| unsafe {
         sss_fresnel_transmittance(eta, cos_i, o.ptr())
     });
@@ -298,6 +303,7 @@ pub fn misc(data: &[u8]) {
         .ptr(mode)
         .f32(sigma_t, sigma_t.is_finite() && sigma_t >= 0.0)
         .f32(t, true);
+    // SAFETY: see above: each pointer is NULL, misaligned (the function checks) or valid.
     let (s, out) = twice("sss_transmittance", expect, mode, |o| unsafe {
         sss_transmittance(sigma_t, t, o.ptr())
     });
@@ -306,9 +312,11 @@ pub fn misc(data: &[u8]) {
     }
 
     // The eye radiance.
-    let mut summary = SssEyeSummary::default();
-    summary.directional = b.f64();
-    summary.diffuse = b.f64();
+    let summary = SssEyeSummary {
+        directional: b.f64(),
+        diffuse: b.f64(),
+        ..SssEyeSummary::default()
+    };
     let eta = b.mostly(|b| b.in_range(0.5, 2.5));
     let (in_mode, mode) = (b.mode(), b.mode());
     let expect = Expect::new()
@@ -317,6 +325,7 @@ pub fn misc(data: &[u8]) {
         .f64(summary.directional, summary.directional.is_finite())
         .f64(summary.diffuse, summary.diffuse.is_finite())
         .f32(eta, eta.is_finite() && eta > 0.0);
+    // SAFETY: see above: each pointer is NULL, misaligned (the function checks) or valid.
     let (s, out) = twice("sss_eye_radiance", expect, mode, |o| unsafe {
         sss_eye_radiance(Buf::input(in_mode, summary).cptr(), eta, o.ptr())
     });

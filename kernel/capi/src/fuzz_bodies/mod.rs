@@ -55,8 +55,11 @@ use crate::status::{
 };
 use crate::types::SssVec3;
 
+/// A fuzz body: decodes its input and asserts its properties (panics on failure).
+pub type Body = fn(&[u8]);
+
 /// Every body, by the name of its fuzz target.
-pub const BODIES: &[(&str, fn(&[u8]))] = &[
+pub const BODIES: &[(&str, Body)] = &[
     ("capi_medium", medium),
     ("capi_dipole", dipole),
     ("capi_stream", stream),
@@ -96,7 +99,7 @@ const SPECIAL_F32: [f32; 24] = [
     1e-30,
     1e30,
     1.33,
-    3.141_592_7,
+    core::f32::consts::PI,
     0.1,
 ];
 
@@ -147,7 +150,7 @@ impl<'a> Bytes<'a> {
 
     /// A positive float 10^e for e uniform in [lo, hi].
     pub fn log_range(&mut self, lo: f32, hi: f32) -> f32 {
-        10f32.powf(self.in_range(lo, hi))
+        libm::powf(10.0, self.in_range(lo, hi))
     }
 
     /// Any f32: an arbitrary bit pattern, an edge value, or a realistic magnitude.
@@ -199,13 +202,13 @@ impl<'a> Bytes<'a> {
             _ => {
                 let cos = self.in_range(-1.0, 1.0);
                 let phi = self.in_range(0.0, core::f32::consts::TAU);
-                let sin = ((1.0 - cos * cos).max(0.0)).sqrt();
+                let sin = libm::sqrtf((1.0 - cos * cos).max(0.0));
                 let v = SssVec3 {
-                    x: sin * phi.cos(),
-                    y: sin * phi.sin(),
+                    x: sin * libm::cosf(phi),
+                    y: sin * libm::sinf(phi),
                     z: cos,
                 };
-                let len = (v.x * v.x + v.y * v.y + v.z * v.z).sqrt();
+                let len = libm::sqrtf(v.x * v.x + v.y * v.y + v.z * v.z);
                 SssVec3 {
                     x: v.x / len,
                     y: v.y / len,

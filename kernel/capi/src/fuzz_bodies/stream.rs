@@ -22,11 +22,15 @@ fn reference(s: &SssStream) -> Stream {
 
 /// One draw and its result as bits.
 fn draw(op: u8, p: *mut SssStream) -> u64 {
-    // SAFETY (each arm): `p` is NULL, misaligned (the functions check) or a live state.
+    // SAFETY: `p` is NULL, misaligned (the functions check) or a live state.
     match op {
+        // SAFETY: see above: each pointer is NULL, misaligned (the function checks) or valid.
         0 => unsafe { sss_stream_next_u64(p) },
+        // SAFETY: see above: each pointer is NULL, misaligned (the function checks) or valid.
         1 => u64::from(unsafe { sss_stream_next_u32(p) }),
+        // SAFETY: see above: each pointer is NULL, misaligned (the function checks) or valid.
         2 => u64::from(unsafe { sss_unit_f32(p) }.to_bits()),
+        // SAFETY: see above: each pointer is NULL, misaligned (the function checks) or valid.
         _ => unsafe { sss_unit_f64(p) }.to_bits(),
     }
 }

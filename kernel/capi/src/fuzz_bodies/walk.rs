@@ -169,7 +169,7 @@ pub(crate) fn code(b: &mut Bytes) -> i32 {
     match b.pick(8) {
         0 => b.u32() as i32,
         1 => 2,
-        2 | 3 | 4 => 1,
+        2..=4 => 1,
         _ => 0,
     }
 }
@@ -378,7 +378,7 @@ pub(crate) fn walk_args(b: &mut Bytes, user: *mut c_void) -> WalkArgs {
             }
         }
         1 => parameter = b.f32(),
-        2 | 3 | 4 => kind = SSS_SURFACE_CALLBACKS,
+        2..=4 => kind = SSS_SURFACE_CALLBACKS,
         _ => {}
     }
     if !honest {
