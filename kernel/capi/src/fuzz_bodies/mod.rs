@@ -245,7 +245,7 @@ const SENTINEL: u8 = 0xa5;
 /// The capacity of a [`Buf`], in bytes.
 const BUF_LEN: usize = 256;
 
-/// Storage behind one pointer argument: aligned, filled with [`SENTINEL`], large enough
+/// Storage behind one pointer argument: aligned, filled with a sentinel byte, large enough
 /// for the object at offset 0 or 1 (the misaligned mode).
 #[repr(C, align(16))]
 #[derive(Clone, Copy)]

@@ -775,7 +775,7 @@ fn run<'d>(
 /// other than 0 and 1, NaN, infinite, negative or too long distances, non-unit normals,
 /// far-away points, outputs left unwritten, balls that lie), a table size, kind and
 /// parameter in or out of range, callbacks left NULL, a configuration (any method,
-/// absorption, threshold and survival; at most [`MAX_EVENTS`] events), a start (made by
+/// absorption, threshold and survival; at most 2000 events), a start (made by
 /// `refract_in`, or with any fields), a tally (NULL, misaligned, a wrong size, some
 /// callbacks NULL), a stream, and pointer modes, and asserts for `sss_photon_walk`:
 /// * the status is the one the arguments call for; on an error no callback ran, and the
