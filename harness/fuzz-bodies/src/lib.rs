@@ -28,6 +28,7 @@ use std::sync::Mutex;
 use peak_alloc::PeakAlloc;
 
 pub mod scene;
+pub mod capi;
 pub mod seeds;
 pub mod shard;
 
@@ -46,6 +47,12 @@ pub const TARGETS: &[(&str, Body)] = &[
     ("scene_toml", scene::scene_toml),
     ("shard_partial", shard::shard_partial),
     ("shard_merge", shard::shard_merge),
+    ("capi_medium", capi::medium),
+    ("capi_dipole", capi::dipole),
+    ("capi_stream", capi::stream),
+    ("capi_misc", capi::misc),
+    ("capi_walk", capi::walk),
+    ("capi_eye", capi::eye),
 ];
 
 /// An upper bound on the heap one call may hold at its peak: `fixed + per_byte × len` bytes

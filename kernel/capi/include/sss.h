@@ -711,6 +711,9 @@ SssStatus sss_eye_walk(const struct SssMedium *medium,
 // The radiance that leaves the medium, `directional / η² + diffuse`, for an eye walk in
 // a medium of relative index `eta` (finite, > 0), written to `*out`.
 //
+// `directional` and `diffuse` must be finite, as in every summary a walk writes: a NaN
+// one is `SSS_ERR_NAN`, an infinite one `SSS_ERR_DOMAIN` (nothing written).
+//
 // # Safety
 // `summary` is NULL or readable as an `SssEyeSummary`; `out` is NULL or writable as a
 // `double`.
@@ -934,6 +937,9 @@ SssStatus sss_photon_walk(const struct SssMedium *medium,
 // `incident − (exited + absorbed + dipole + truncated + roulette)`, 0 to rounding,
 // written to `*out`.
 //
+// Every field must be finite, as in every ledger a walk writes: a NaN one is
+// `SSS_ERR_NAN`, an infinite one `SSS_ERR_DOMAIN` (nothing written).
+//
 // # Safety
 // `ledger` is NULL or readable as an `SssLedger`; `out` is NULL or writable as a `double`.
 SssStatus sss_ledger_imbalance(const struct SssLedger *ledger, double *out);
@@ -974,8 +980,9 @@ SssStatus sss_unit_or_z(struct SssVec3 v, struct SssVec3 *out);
 // `out` is NULL or writable as a `float`.
 SssStatus sss_fresnel_transmittance(float eta, float cos_i, float *out);
 
-// e^(−σt t), the probability of a free flight longer than `t` (1 for t ≤ 0), for
-// `sigma_t` finite and ≥ 0 and `t` not NaN, written to `*out`.
+// e^(−σt t), the probability of a free flight longer than `t` (1 for t ≤ 0, and for
+// σt = 0 at any t, +∞ included), for `sigma_t` finite and ≥ 0 and `t` not NaN, written to
+// `*out`.
 //
 // # Safety
 // `out` is NULL or writable as a `float`.

@@ -22,7 +22,7 @@ use crate::status::{
 };
 use crate::stream::{load, store, SssStream};
 use crate::surface::SssSurface;
-use crate::types::{check_f32, check_finite, check_unit, SssSurfacePoint, SssVec3};
+use crate::types::{check_f32, check_f64, check_finite, check_unit, SssSurfacePoint, SssVec3};
 
 /// [`SssWalkConfig::method`]: pure Monte Carlo.
 pub const SSS_METHOD_MONTE_CARLO: u32 = 0;
@@ -492,6 +492,9 @@ pub unsafe extern "C" fn sss_photon_walk(
 /// `incident − (exited + absorbed + dipole + truncated + roulette)`, 0 to rounding,
 /// written to `*out`.
 ///
+/// Every field must be finite, as in every ledger a walk writes: a NaN one is
+/// `SSS_ERR_NAN`, an infinite one `SSS_ERR_DOMAIN` (nothing written).
+///
 /// # Safety
 /// `ledger` is NULL or readable as an `SssLedger`; `out` is NULL or writable as a `double`.
 #[no_mangle]
@@ -506,6 +509,18 @@ pub unsafe extern "C" fn sss_ledger_imbalance(
     let Some(l) = (unsafe { ptr::read(ledger) }) else {
         return SSS_ERR_NULL;
     };
+    for x in [
+        l.incident,
+        l.exited,
+        l.absorbed,
+        l.dipole,
+        l.truncated,
+        l.roulette,
+    ] {
+        if let Err(status) = check_f64(x, x.is_finite()) {
+            return status;
+        }
+    }
     let kernel = Ledger {
         incident: l.incident,
         exited: l.exited,
@@ -623,8 +638,9 @@ pub unsafe extern "C" fn sss_fresnel_transmittance(
     SSS_OK
 }
 
-/// e^(−σt t), the probability of a free flight longer than `t` (1 for t ≤ 0), for
-/// `sigma_t` finite and ≥ 0 and `t` not NaN, written to `*out`.
+/// e^(−σt t), the probability of a free flight longer than `t` (1 for t ≤ 0, and for
+/// σt = 0 at any t, +∞ included), for `sigma_t` finite and ≥ 0 and `t` not NaN, written to
+/// `*out`.
 ///
 /// # Safety
 /// `out` is NULL or writable as a `float`.
@@ -637,7 +653,13 @@ pub unsafe extern "C" fn sss_transmittance(sigma_t: f32, t: f32, out: *mut f32) 
     if let Err(status) = check {
         return status;
     }
+    // σt = 0 is no extinction at any distance: 1, where the kernel's exp(−0 · ∞) is NaN.
+    let value = if sigma_t == 0.0 {
+        1.0
+    } else {
+        transmittance(sigma_t, t)
+    };
     // SAFETY: `out` is usable (checked) and writable (contract).
-    unsafe { ptr::write(out, transmittance(sigma_t, t)) };
+    unsafe { ptr::write(out, value) };
     SSS_OK
 }
