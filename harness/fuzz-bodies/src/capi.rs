@@ -1,27 +1,14 @@
 //! The targets of the C ABI: the bodies of `sss_capi::fuzz_bodies` (whose docs state what
 //! each asserts), each run under a zero heap budget: the C ABI allocates nothing, and
 //! neither do its bodies.
-//!
-//! The zero bound holds under libFuzzer (`cfg(fuzzing)`), which runs one body at a time
-//! on one thread. The stable replay runs its tests on several threads, whose allocations
-//! the process-wide counter also sees while a body runs; there the bound is 1 MiB, which
-//! still catches a body or an entry point that allocates per call.
 
 use sss_capi::fuzz_bodies;
 
 use crate::Budget;
 
-/// No heap at all, whatever the input (under libFuzzer; see the module docs).
-#[cfg(fuzzing)]
+/// No heap at all, whatever the input.
 const NO_HEAP: Budget = Budget {
     fixed: 0,
-    per_byte: 0,
-};
-
-/// What other test threads may allocate meanwhile (see the module docs).
-#[cfg(not(fuzzing))]
-const NO_HEAP: Budget = Budget {
-    fixed: 1 << 20,
     per_byte: 0,
 };
 

@@ -27,8 +27,8 @@ use std::sync::Mutex;
 
 use peak_alloc::PeakAlloc;
 
-pub mod scene;
 pub mod capi;
+pub mod scene;
 pub mod seeds;
 pub mod shard;
 

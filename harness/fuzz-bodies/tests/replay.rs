@@ -4,9 +4,17 @@
 //! and the input, which reproduces with `cargo +nightly fuzz run <target> <file>`.
 
 use std::path::Path;
+use std::sync::{Mutex, MutexGuard, PoisonError};
 
 use sss_fuzz_bodies::{seeds::seeds, Body, TARGETS};
 use sss_spec_tests::bytes::pseudo_random_bytes;
+
+/// The heap budgets are measured process-wide: one test at a time, so that no other test
+/// thread allocates while a body is measured.
+fn serial() -> MutexGuard<'static, ()> {
+    static SERIAL: Mutex<()> = Mutex::new(());
+    SERIAL.lock().unwrap_or_else(PoisonError::into_inner)
+}
 
 /// Pseudo-random inputs per target.
 const CASES: u64 = 1000;
@@ -30,6 +38,7 @@ fn run_case(target: &str, body: Body, input: &[u8], what: &str) {
 
 #[test]
 fn every_target_has_a_fuzz_target_file_and_a_bin_entry() {
+    let _serial = serial();
     let fuzz = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz");
     let manifest = std::fs::read_to_string(fuzz.join("Cargo.toml")).expect("fuzz/Cargo.toml");
     for (target, _) in TARGETS {
@@ -50,6 +59,7 @@ fn every_target_has_a_fuzz_target_file_and_a_bin_entry() {
 
 #[test]
 fn regressions_and_seeds_replay() {
+    let _serial = serial();
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/regressions");
     for (target, body) in TARGETS {
         let seeds = seeds(target);
@@ -70,6 +80,7 @@ fn regressions_and_seeds_replay() {
 
 #[test]
 fn pseudo_random_inputs() {
+    let _serial = serial();
     for (target, body) in TARGETS {
         for index in 0..CASES {
             let input = pseudo_random_bytes(0x5eed_f019, index, 512);
