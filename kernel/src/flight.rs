@@ -68,10 +68,11 @@ pub fn sample_free_flight_bits(sigma_t: f32, bits: u32) -> f32 {
     }
 }
 
-/// Transmittance `T(t) = exp(−σt t)`, in [0, 1]; 1 at t ≤ 0 (NaN t → 1), 0 for t = ∞.
+/// Transmittance `T(t) = exp(−σt t)` for σt ≥ 0, in [0, 1]; 1 at t ≤ 0 (NaN t → 1) and
+/// at σt = 0 (t = ∞ included: no extinction at any distance), 0 for σt > 0 and t = ∞.
 #[must_use]
 pub fn transmittance(sigma_t: f32, t: f32) -> f32 {
-    if !(t > 0.0) {
+    if !(t > 0.0) || sigma_t == 0.0 {
         return 1.0;
     }
     libm::expf(-sigma_t * t)

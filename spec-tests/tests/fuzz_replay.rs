@@ -109,6 +109,15 @@ mod kernel_regressions {
     use sss_kernel::walk::{photon_walk, refract_in, Method, PathStart, Tally, WalkConfig};
     use sss_kernel::{Medium, Vec3};
     #[test]
+    // previously NaN: exp(−0 · ∞) (found through the C ABI's sss_transmittance)
+    fn transmittance_without_extinction_is_one_at_any_distance() {
+        use sss_kernel::flight::transmittance;
+        assert_eq!(transmittance(0.0, f32::INFINITY), 1.0);
+        assert_eq!(transmittance(0.0, f32::MAX), 1.0);
+        assert_eq!(transmittance(1.0, f32::INFINITY), 0.0);
+    }
+
+    #[test]
     // previously inf / 0: with_core_depth_factor checked only k, not k·ℓ'
     fn core_depth_is_finite_and_positive() {
         // l' = 5: k = 1e38 is accepted, k·l' = 5e38 > f32::MAX.

@@ -653,12 +653,7 @@ pub unsafe extern "C" fn sss_transmittance(sigma_t: f32, t: f32, out: *mut f32) 
     if let Err(status) = check {
         return status;
     }
-    // σt = 0 is no extinction at any distance: 1, where the kernel's exp(−0 · ∞) is NaN.
-    let value = if sigma_t == 0.0 {
-        1.0
-    } else {
-        transmittance(sigma_t, t)
-    };
+    let value = transmittance(sigma_t, t);
     // SAFETY: `out` is usable (checked) and writable (contract).
     unsafe { ptr::write(out, value) };
     SSS_OK
