@@ -474,3 +474,75 @@ fn fetched_meshes_validate_when_present() {
         );
     }
 }
+
+/// `Mesh::read` reads regular files only: a FIFO (which would block until a writer came)
+/// and a link to `/dev/zero` (which would never end) are clear I/O errors, at once.
+#[cfg(unix)]
+#[test]
+fn mesh_read_rejects_a_fifo_and_a_device() {
+    let dir = temp_file("placeholder", b"").with_file_name("");
+    let fifo = dir.join("pipe.obj");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    if made.is_ok_and(|s| s.success()) {
+        let e = Mesh::read(&fifo).unwrap_err();
+        assert!(matches!(e, MeshError::Io { .. }), "{e:?}");
+        message(&e, &["pipe.obj", "FIFO", "expected a regular file"]);
+    }
+    let zero = dir.join("zero.off");
+    std::os::unix::fs::symlink("/dev/zero", &zero).unwrap();
+    let e = Mesh::read(&zero).unwrap_err();
+    assert!(matches!(e, MeshError::Io { .. }), "{e:?}");
+    message(
+        &e,
+        &["zero.off", "character device", "expected a regular file"],
+    );
+    let folder = dir.join("folder.ply");
+    std::fs::create_dir(&folder).unwrap();
+    let e = Mesh::read(&folder).unwrap_err();
+    assert!(matches!(e, MeshError::Io { .. }), "{e:?}");
+    message(
+        &e,
+        &["folder.ply", "a directory", "expected a regular file"],
+    );
+}
+
+/// Counts in a header are claims: 4·10⁹ vertices or faces in a tiny file are an error
+/// that names the count, found without reserving memory for them.
+#[test]
+fn mesh_headers_claiming_billions_of_elements() {
+    use sss_harness::mesh::Format;
+    let ply = b"ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n\
+        property float x\nproperty float y\nproperty float z\nelement face 1\n\
+        property list uchar int vertex_indices\nend_header\n\0\0\0\0";
+    let e = Mesh::parse(ply, Format::Ply, "huge.ply").unwrap_err();
+    message(&e, &["huge.ply", "4000000000 vertex elements", "4 bytes"]);
+    // Elements without properties take no bytes in binary PLY: reading 4·10⁹ of them
+    // would spin for minutes.
+    let empty = b"ply\nformat binary_big_endian 1.0\nelement nothing 4000000000\n\
+        element vertex 0\nproperty float x\nend_header\n";
+    let e = Mesh::parse(empty, Format::Ply, "empty.ply").unwrap_err();
+    message(&e, &["empty.ply", "4000000000 nothing elements"]);
+
+    let off = b"OFF\n4000000000 4000000000 0\n0 0 0\n";
+    let e = Mesh::parse(off, Format::Off, "huge.off").unwrap_err();
+    message(&e, &["huge.off", "vertex 1", "4000000000 vertices"]);
+    let off = b"OFF\n3 4000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    let e = Mesh::parse(off, Format::Off, "faces.off").unwrap_err();
+    message(&e, &["faces.off", "face 1", "4000000000 faces"]);
+}
+
+/// `Mesh::parse` on bytes is what `Mesh::read` runs on a file's bytes.
+#[test]
+fn mesh_parse_equals_mesh_read() {
+    use sss_harness::mesh::Format;
+    let text = format!("OFF\n8 6 0\n{CUBE_VERTICES}{CUBE_FACES}");
+    let read = Mesh::read(temp_file("cube.off", text.as_bytes())).unwrap();
+    let parsed = Mesh::parse(text.as_bytes(), Format::Off, "cube.off").unwrap();
+    assert_eq!(read, parsed);
+    let e = Mesh::parse(b"OFF\n1 0 0\n\xff\n", Format::Off, "bad.off").unwrap_err();
+    message(&e, &["bad.off", "UTF-8"]);
+    let e = Mesh::parse(b"v 0 0 0\nv \xff 0 0\n", Format::Obj, "bad.obj").unwrap_err();
+    message(&e, &["bad.obj"]);
+    assert_eq!(Format::from_extension("PLY"), Some(Format::Ply));
+    assert_eq!(Format::from_extension("stl"), None);
+}

@@ -405,6 +405,55 @@ impl fmt::Display for MeshError {
 
 impl std::error::Error for MeshError {}
 
+/// The mesh file formats that [`Mesh::parse`] reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Wavefront OBJ (positions and faces).
+    Obj,
+    /// PLY, ASCII or binary of either byte order.
+    Ply,
+    /// OFF (Geomview), ASCII.
+    Off,
+}
+
+impl Format {
+    /// The format of a file extension (`obj`, `ply`, `off`, case-insensitive, no dot).
+    #[must_use]
+    pub fn from_extension(extension: &str) -> Option<Self> {
+        match extension.to_ascii_lowercase().as_str() {
+            "obj" => Some(Self::Obj),
+            "ply" => Some(Self::Ply),
+            "off" => Some(Self::Off),
+            _ => None,
+        }
+    }
+}
+
+/// What a file that is not a regular file is, for [`Mesh::read`]'s error.
+fn file_kind(kind: &std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if kind.is_fifo() {
+            return "a FIFO (named pipe)";
+        }
+        if kind.is_char_device() {
+            return "a character device";
+        }
+        if kind.is_block_device() {
+            return "a block device";
+        }
+        if kind.is_socket() {
+            return "a socket";
+        }
+    }
+    if kind.is_dir() {
+        "a directory"
+    } else {
+        "a special file"
+    }
+}
+
 /// A mesh loaded from a file and validated, with what was done to it.
 #[derive(Clone, Debug)]
 pub struct Loaded {
@@ -433,7 +482,8 @@ impl Loaded {
 
 impl Mesh {
     /// Reads a mesh by its extension (`.obj`, `.ply`, `.off`, case-insensitive), without
-    /// validating it.
+    /// validating it: the whole file, then [`Mesh::parse`]. Only a regular file (or a link
+    /// to one) is read: a device, a FIFO or a socket would never end or never be a mesh.
     ///
     /// # Errors
     /// [`MeshError::Io`], [`MeshError::UnknownFormat`], [`MeshError::Parse`] and the
@@ -445,19 +495,36 @@ impl Mesh {
             .extension()
             .map(|e| e.to_string_lossy().to_ascii_lowercase())
             .unwrap_or_default();
-        let reader = match extension.as_str() {
-            "obj" => obj::read,
-            "ply" => ply::read,
-            "off" => off::read,
-            _ => return Err(MeshError::UnknownFormat { file, extension }),
+        let Some(format) = Format::from_extension(&extension) else {
+            return Err(MeshError::UnknownFormat { file, extension });
         };
-        if let Err(e) = std::fs::metadata(path) {
-            return Err(MeshError::Io {
-                file,
-                message: e.to_string(),
-            });
+        let io = |message: String| MeshError::Io {
+            file: file.clone(),
+            message,
+        };
+        let metadata = std::fs::metadata(path).map_err(|e| io(e.to_string()))?;
+        if !metadata.is_file() {
+            return Err(io(format!(
+                "it is {}: expected a regular file",
+                file_kind(&metadata.file_type())
+            )));
         }
-        reader(path, &file)
+        let bytes = std::fs::read(path).map_err(|e| io(e.to_string()))?;
+        Self::parse(&bytes, format, &file)
+    }
+
+    /// Parses a mesh from the bytes of a file in `format`, without validating it; `name`
+    /// (usually the file) goes into error messages. [`Mesh::read`] is this on the file's
+    /// bytes.
+    ///
+    /// # Errors
+    /// [`MeshError::Parse`] and the index errors a parser detects.
+    pub fn parse(bytes: &[u8], format: Format, name: &str) -> Result<Self, MeshError> {
+        match format {
+            Format::Obj => obj::parse(bytes, name),
+            Format::Ply => ply::parse(bytes, name),
+            Format::Off => off::parse_bytes(bytes, name),
+        }
     }
 
     /// Reads, validates and orients a mesh: [`Mesh::read`], then [`Mesh::validate`], then

@@ -8,13 +8,12 @@
 //! we scan the file once more to point at the offending line.
 
 use std::collections::HashMap;
-use std::path::Path;
 
 use sss_kernel::Vec3;
 
 use super::{Mesh, MeshError};
 
-pub(super) fn read(path: &Path, file: &str) -> Result<Mesh, MeshError> {
+pub(super) fn parse(bytes: &[u8], file: &str) -> Result<Mesh, MeshError> {
     // Positions and their own indices only (single_index would split vertices by normal).
     let options = tobj::LoadOptions {
         triangulate: true,
@@ -22,9 +21,11 @@ pub(super) fn read(path: &Path, file: &str) -> Result<Mesh, MeshError> {
         ignore_lines: true,
         ..tobj::LoadOptions::default()
     };
-    let (models, _materials) = match tobj::load_obj(path, &options) {
+    // Materials are ignored, so `mtllib` files are never opened.
+    let no_materials = |_: &std::path::Path| Err(tobj::LoadError::OpenFileFailed);
+    let (models, _materials) = match tobj::load_obj_buf(&mut &*bytes, &options, no_materials) {
         Ok(loaded) => loaded,
-        Err(e) => return Err(locate(path, file, &e)),
+        Err(e) => return Err(locate(bytes, file, &e)),
     };
     let mut positions = Vec::new();
     let mut triangles = Vec::new();
@@ -76,26 +77,28 @@ fn weld_identical(mesh: &mut Mesh) {
 }
 
 /// Turns a tobj error into ours, finding the line it is about where we can.
-fn locate(path: &Path, file: &str, error: &tobj::LoadError) -> MeshError {
+fn locate(bytes: &[u8], file: &str, error: &tobj::LoadError) -> MeshError {
     use tobj::LoadError as E;
     let parse = |line: Option<usize>, message: String| MeshError::Parse {
         file: file.to_string(),
         line,
         message,
     };
-    let text = match error {
-        E::OpenFileFailed | E::ReadError => {
-            let message = match std::fs::read(path) {
-                Err(e) => e.to_string(),
-                Ok(_) => error.to_string(),
-            };
-            return MeshError::Io {
-                file: file.to_string(),
-                message,
-            };
-        }
-        _ => std::fs::read_to_string(path).unwrap_or_default(),
-    };
+    if matches!(error, E::ReadError) {
+        // tobj reads lines: the only read error of an in-memory file is invalid UTF-8.
+        let message = match std::str::from_utf8(bytes) {
+            Err(e) => format!("the file is not UTF-8 text ({e}): expected an OBJ text file"),
+            Ok(_) => format!("not a valid OBJ file (tobj: {error})"),
+        };
+        let line = std::str::from_utf8(bytes).err().map(|e| {
+            1 + bytes[..e.valid_up_to()]
+                .iter()
+                .filter(|&&b| b == b'\n')
+                .count()
+        });
+        return parse(line, message);
+    }
+    let text = String::from_utf8_lossy(bytes);
     let mut vertices = 0_i64;
     let mut faces = 0_usize;
     for (i, raw) in text.lines().enumerate() {

@@ -11,18 +11,23 @@
 //! 4-dimensional (`4OFF`) and n-dimensional (`nOFF`) files, faces of fewer than 3 vertices,
 //! indices out of range, missing or malformed numbers.
 
-use std::path::Path;
-
 use sss_kernel::Vec3;
 
 use super::{Mesh, MeshError};
 
-pub(super) fn read(path: &Path, file: &str) -> Result<Mesh, MeshError> {
-    let text = std::fs::read_to_string(path).map_err(|e| MeshError::Io {
+/// Parses OFF from bytes, which must be UTF-8 text.
+pub(super) fn parse_bytes(bytes: &[u8], file: &str) -> Result<Mesh, MeshError> {
+    let text = std::str::from_utf8(bytes).map_err(|e| MeshError::Parse {
         file: file.to_string(),
-        message: e.to_string(),
+        line: Some(
+            1 + bytes[..e.valid_up_to()]
+                .iter()
+                .filter(|&&b| b == b'\n')
+                .count(),
+        ),
+        message: format!("the file is not UTF-8 text ({e}): expected an ASCII OFF file"),
     })?;
-    parse(&text, file)
+    parse(text, file)
 }
 
 /// Lines with their 1-based numbers, comments stripped, blank lines skipped.
@@ -96,7 +101,10 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Mesh, MeshError> {
     let n_vertices = count(0, "vertex")?;
     let n_faces = count(1, "face")?;
 
-    let mut positions = Vec::with_capacity(n_vertices.min(1 << 24));
+    // The counts are claims: reserve no more than the text can hold (a vertex or a face
+    // takes at least two bytes, a number and a line break).
+    let room = text.len() / 2;
+    let mut positions = Vec::with_capacity(n_vertices.min(room));
     for vertex in 0..n_vertices {
         let Some((l, line)) = lines.next() else {
             return Err(err(
@@ -126,7 +134,7 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Mesh, MeshError> {
         positions.push(Vec3::from_array(xyz));
     }
 
-    let mut triangles = Vec::with_capacity(n_faces.min(1 << 24));
+    let mut triangles = Vec::with_capacity(n_faces.min(room));
     let mut indices = Vec::new();
     for face in 0..n_faces {
         let Some((l, line)) = lines.next() else {

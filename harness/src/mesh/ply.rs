@@ -3,9 +3,6 @@
 //! `vertex_index`) list of any integer type; other elements and properties are skipped.
 //! Polygons with more than three vertices are fan-triangulated.
 
-use std::io::BufReader;
-use std::path::Path;
-
 use ply_rs_bw::parser::Parser;
 use ply_rs_bw::ply::{Property, PropertyAccess};
 use sss_kernel::Vec3;
@@ -92,23 +89,35 @@ fn one_line(e: &std::io::Error) -> String {
         .join(" ")
 }
 
-pub(super) fn read(path: &Path, file: &str) -> Result<Mesh, MeshError> {
+pub(super) fn parse(bytes: &[u8], file: &str) -> Result<Mesh, MeshError> {
     let parse = |message: String| MeshError::Parse {
         file: file.to_string(),
         line: None,
         message,
     };
-    let f = std::fs::File::open(path).map_err(|e| MeshError::Io {
-        file: file.to_string(),
-        message: e.to_string(),
-    })?;
-    let mut reader = BufReader::new(f);
+    let mut reader = bytes;
     let vertex_parser = Parser::<PlyVertex>::new();
     let face_parser = Parser::<PlyFace>::new();
     let skip_parser = Parser::<Skipped>::new();
     let header = vertex_parser
         .read_header(&mut reader)
         .map_err(|e| parse(format!("not a valid PLY header: {}", one_line(&e))))?;
+    // The counts are claims: every element with a property takes at least one byte (a
+    // binary value, or an ASCII number), so more elements than bytes cannot be there, and
+    // reading them would only reserve memory or spin over empty elements.
+    let payload = reader.len();
+    let mut claimed = 0_usize;
+    for (name, element) in &header.elements {
+        claimed = claimed.saturating_add(element.count);
+        if claimed > payload {
+            return Err(parse(format!(
+                "the header declares {} {name} elements (and {} before them), but only \
+                 {payload} bytes follow it: expected at most one element per byte",
+                element.count,
+                claimed - element.count
+            )));
+        }
+    }
 
     let mut vertices: Option<Vec<PlyVertex>> = None;
     let mut faces: Option<Vec<PlyFace>> = None;
