@@ -576,3 +576,122 @@ fn vertex_kd_tree_is_the_nearest_vertex() {
         assert_eq!(kd.intersect(p, dir, 1.0), exact.intersect(p, dir, 1.0));
     }
 }
+
+/// A mesh whose boxes have areas beyond f32's range (a box 10²⁰ across: areas of 10⁴⁰)
+/// makes every SAH cost of the collapse +∞; the root must still not become one leaf of
+/// all the triangles (whose count would spill out of its link), and the queries must
+/// still equal brute force.
+#[test]
+fn bvh_on_coordinates_whose_areas_overflow_f32() {
+    let mut mesh = box_mesh(Vec3::splat(-1.0), Vec3::splat(1.0), 2);
+    mesh.transform(1e20, Vec3::ZERO);
+    let bvh = Bvh::new(&mesh);
+    assert_eq!(bvh.triangle_count(), mesh.triangles.len());
+    let mut rng = stream(7, 0);
+    for _ in 0..200 {
+        let o = point_in(&mut rng, Vec3::splat(-2e20), Vec3::splat(2e20));
+        let d = uniform_direction(&mut rng);
+        for facing in [Facing::Both, Facing::Exit, Facing::Entry] {
+            let hit = bvh.closest_hit(o, d, 0.0, f32::INFINITY, facing);
+            let reference = bvh.closest_hit_brute_force(o, d, 0.0, f32::INFINITY, facing);
+            assert_eq!(
+                hit.map(|h| h.t),
+                reference.map(|h| h.t),
+                "{o} {d} {facing:?}"
+            );
+            assert_eq!(
+                bvh.any_hit(o, d, 0.0, f32::INFINITY, facing),
+                reference.is_some()
+            );
+        }
+        // Squared distances of 10⁴⁰ are beyond f32: the f64 brute force is the reference.
+        let reference = bvh.closest_point_brute_force(o).expect("a closest point");
+        let c = bvh.closest_point(o).expect("a closest point");
+        assert!(
+            (c.distance - reference.distance).abs() <= 1e-5 * reference.distance,
+            "{o}: {c:?} vs {reference:?}"
+        );
+    }
+    // Near the surface (squared distances within f32), the ball query is exact too.
+    for _ in 0..200 {
+        let o = point_in(&mut rng, Vec3::splat(-1.0e20), Vec3::splat(1.0e20))
+            * Vec3::new(1.0, 1.0, 1e-12)
+            + Vec3::new(0.0, 0.0, 1e20 - 1e18);
+        let least = bvh.distance_brute_force(o);
+        assert!(least.is_finite(), "{o}: {least}");
+        assert!(bvh.ball_intersects(o, least * 1.001), "{o}: {least}");
+        assert!(!bvh.ball_intersects(o, least * 0.999), "{o}: {least}");
+    }
+}
+
+/// A triangle with a repeated corner: the closest point is on its one edge (Ericson's
+/// edge region divides 0 by 0 there), and the BVH and the brute force agree on it.
+#[test]
+fn closest_point_on_a_triangle_with_a_repeated_corner() {
+    let mesh = Mesh {
+        positions: vec![Vec3::ZERO, Vec3::ZERO, Vec3::X],
+        triangles: vec![[0, 1, 2]],
+    };
+    let bvh = Bvh::new(&mesh);
+    let p = Vec3::new(0.5, 1.0, 0.0);
+    let c = bvh.closest_point(p).expect("a closest point");
+    assert!((c.distance - 1.0).abs() < 1e-6, "{c:?}");
+    assert!(
+        (c.point - Vec3::new(0.5, 0.0, 0.0)).length() < 1e-6,
+        "{c:?}"
+    );
+    let reference = bvh.closest_point_brute_force(p).expect("a closest point");
+    assert_eq!(reference.distance, c.distance);
+    assert!((bvh.distance_brute_force(p) - 1.0).abs() < 1e-6);
+    assert!(bvh.ball_intersects(p, 1.001));
+    assert!(!bvh.ball_intersects(p, 0.999));
+}
+
+/// A ray 10³² from a triangle 10³⁰ across: the f32 edge functions overflow, and the hit
+/// must still come back with a finite t (it came back with t = +∞).
+#[test]
+fn closest_hit_with_coordinates_whose_products_overflow_f32() {
+    let mesh = Mesh {
+        positions: vec![
+            Vec3::new(-1e30, 0.0, -1e30),
+            Vec3::new(1e30, 0.0, -1e30),
+            Vec3::new(0.0, 0.0, 1e30),
+        ],
+        triangles: vec![[0, 1, 2]],
+    };
+    let bvh = Bvh::new(&mesh);
+    let (o, d) = (Vec3::new(0.0, 1e32, 0.0), Vec3::NEG_Y);
+    let hit = bvh
+        .closest_hit(o, d, 0.0, f32::INFINITY, Facing::Both)
+        .expect("a hit");
+    assert!((hit.t - 1e32).abs() <= 1e26, "{hit:?}");
+    assert!(hit.point.is_finite() && hit.barycentric.iter().all(|b| b.is_finite()));
+    let reference = bvh.closest_hit_brute_force(o, d, 0.0, f32::INFINITY, Facing::Both);
+    assert_eq!(reference.map(|h| h.t), Some(hit.t));
+    assert!(bvh.any_hit(o, d, 0.0, f32::INFINITY, Facing::Both));
+}
+
+/// A triangle 10⁻²⁰ across: the watertight test's determinant is subnormal and its
+/// reciprocal +∞; the barycentrics and the hit point must still be finite (they were NaN).
+#[test]
+fn hit_on_a_triangle_with_a_subnormal_determinant() {
+    let mesh = Mesh {
+        positions: vec![
+            Vec3::new(0.0, 1e-20, 0.0),
+            Vec3::new(0.0, -1e-20, 1e-20),
+            Vec3::new(0.0, -1e-20, -1e-20),
+        ],
+        triangles: vec![[0, 1, 2]],
+    };
+    let bvh = Bvh::new(&mesh);
+    let hit = bvh
+        .closest_hit(Vec3::X, Vec3::NEG_X, 0.0, f32::INFINITY, Facing::Both)
+        .expect("a hit");
+    assert_eq!(hit.t, 1.0);
+    let sum: f32 = hit.barycentric.iter().sum();
+    assert!((sum - 1.0).abs() < 1e-5, "{hit:?}");
+    assert!(
+        hit.point.is_finite() && hit.point.length() < 1e-19,
+        "{hit:?}"
+    );
+}

@@ -46,9 +46,11 @@ impl Bvh {
         let p4 = p.map(f32x4::splat);
         // The best squared distance in f64 (f32 cannot tell a face point at depth 1 from an
         // edge point 3e-4 beside it), and an f32 bound for pruning, loosened by the
-        // rounding of the f32 box and plane distances.
+        // rounding of the f32 box and plane distances. The bound stays +∞ while the best
+        // squared distance is beyond f32's range, where the f32 box distances are +∞ too
+        // and prune nothing (a finite bound would prune every box).
         let mut best64 = f64::INFINITY;
-        let mut bound = f32::MAX;
+        let mut bound = f32::INFINITY;
         let mut best: Option<(u32, Vec3)> = None;
         let mut stack: [Entry; STACK] = [(0.0, 0); STACK];
         let mut sp = 1;
@@ -86,7 +88,7 @@ impl Bvh {
                     let d2 = distance_squared64(q, point);
                     if d2 < best64 {
                         best64 = d2;
-                        bound = (d2 as f32 * PRUNE_SLACK).min(f32::MAX);
+                        bound = d2 as f32 * PRUNE_SLACK;
                         best = Some((k as u32, q));
                     }
                 }

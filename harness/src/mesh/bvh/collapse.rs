@@ -128,7 +128,8 @@ pub(super) fn collapse_sah(pairs: &[Pair], ranges: &[(u32, u32)]) -> Vec<Node4> 
         let b = node(id);
         let area = b.aabb().area();
         let area = if area.is_finite() { area } else { f32::MAX };
-        let as_leaf = if range(b).1 as usize <= MAX_LEAF {
+        let fits = range(b).1 as usize <= MAX_LEAF;
+        let as_leaf = if fits {
             area * COST_LEAF
         } else {
             f32::INFINITY
@@ -141,7 +142,9 @@ pub(super) fn collapse_sah(pairs: &[Pair], ranges: &[(u32, u32)]) -> Vec<Node4> 
         }
         let c = b.first as usize;
         let as_node = area * COST_NODE + split(&cost, c, 4).0;
-        leaf[id] = as_leaf <= as_node;
+        // Only a subtree that fits may be a leaf, whatever the costs: on a mesh whose boxes
+        // have areas beyond f32's range both costs are +∞.
+        leaf[id] = fits && as_leaf <= as_node;
         let one = as_leaf.min(as_node);
         cost[id][1] = one;
         for k in 2..=4 {

@@ -44,6 +44,19 @@ struct Candidate {
     det: f32,
 }
 
+/// The barycentric weights from the watertight test's (U, V, W) and det > 0 (which is
+/// their sum): by the reciprocal of det, or for a subnormal det, whose reciprocal is +∞,
+/// by division (so that they stay finite, in [0, 1]).
+#[inline(always)]
+fn barycentric(u: f32, v: f32, w: f32, det: f32) -> (f32, f32, f32) {
+    let inv = 1.0 / det;
+    if inv.is_finite() {
+        (u * inv, v * inv, w * inv)
+    } else {
+        (u / det, v / det, w / det)
+    }
+}
+
 impl Bvh {
     /// The nearest hit of the ray `origin + t·direction` with t in [t_min, t_max] among the
     /// triangles facing as asked. `direction` need not be unit (t is in its units) but
@@ -88,8 +101,7 @@ impl Bvh {
     #[inline]
     fn hit(&self, slot: usize, t: f32, u: f32, v: f32, w: f32, det: f32) -> Hit {
         let (packet, lane) = (slot >> 2, slot & 3);
-        let inv = 1.0 / det;
-        let (u, v, w) = (u * inv, v * inv, w * inv);
+        let (u, v, w) = barycentric(u, v, w, det);
         let leaf = &self.leaves[packet];
         let [pa, pb, pc] = corners(&leaf.triangle(lane));
         Hit {
@@ -104,8 +116,7 @@ impl Bvh {
     /// The hit on leaf-order triangle `tri` (see [`Bvh::hit`]).
     #[inline]
     pub(super) fn hit_dense(&self, tri: usize, t: f32, u: f32, v: f32, w: f32, det: f32) -> Hit {
-        let inv = 1.0 / det;
-        let (u, v, w) = (u * inv, v * inv, w * inv);
+        let (u, v, w) = barycentric(u, v, w, det);
         let [pa, pb, pc] = corners(&self.tris[tri]);
         Hit {
             t,
