@@ -695,3 +695,25 @@ fn hit_on_a_triangle_with_a_subnormal_determinant() {
         "{hit:?}"
     );
 }
+
+/// An axis-aligned ray inside the z slab of a triangle, hitting it at t ≈ 1.8·10³⁷: the
+/// slab test's inverse of the zero direction components was clamped to 10³⁰, which ended
+/// the slab at t = 10³⁰ and missed the hit the brute force finds.
+#[test]
+fn closest_hit_far_along_an_axis_aligned_ray() {
+    let mesh = Mesh {
+        positions: vec![
+            Vec3::new(0.0, -1.0, -1.0),
+            Vec3::new(0.0, 1.0, -1.0),
+            Vec3::new(0.0, 0.0, 1.0),
+        ],
+        triangles: vec![[0, 1, 2]],
+    };
+    let bvh = Bvh::new(&mesh);
+    let o = Vec3::new(-1.8e37, 0.0, 0.0);
+    let hit = bvh.closest_hit(o, Vec3::X, 0.0, f32::INFINITY, Facing::Both);
+    let reference = bvh.closest_hit_brute_force(o, Vec3::X, 0.0, f32::INFINITY, Facing::Both);
+    assert!(reference.is_some());
+    assert_eq!(hit.map(|h| h.t), reference.map(|h| h.t));
+    assert!(bvh.any_hit(o, Vec3::X, 0.0, f32::INFINITY, Facing::Both));
+}

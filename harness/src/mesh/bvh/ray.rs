@@ -24,8 +24,11 @@ pub(super) struct RayData {
 
 impl RayData {
     pub(super) fn new(o: Vec3, d: Vec3, kz: usize) -> Self {
-        // A zero component gives ±∞ and 0·∞ = NaN in the slab test: keep the inverse finite.
-        let inv = |x: f32| 1.0 / x.abs().max(1e-30).copysign(x);
+        // A zero component gives ±∞ and 0·∞ = NaN in the slab test: keep the inverse finite,
+        // but as large as f32 allows (±f32::MAX), so that the slab of an axis the ray runs
+        // parallel to within never ends before t = f32::MAX × its distance to the planes
+        // (a clamp to 10³⁰ missed hits beyond t = 10³⁰ × that distance).
+        let inv = |x: f32| 1.0 / x.abs().max(1.0 / f32::MAX).copysign(x);
         let d = d.to_array();
         let (kx, ky) = ((kz + 1) % 3, (kz + 2) % 3);
         let sz = 1.0 / d[kz];
