@@ -27,6 +27,8 @@ use std::sync::Mutex;
 
 use peak_alloc::PeakAlloc;
 
+pub mod bvh;
+pub mod mesh;
 pub mod seeds;
 
 /// The counting allocator under every binary that links this crate.
@@ -40,7 +42,12 @@ static MEASURE: Mutex<()> = Mutex::new(());
 pub type Body = fn(&[u8]);
 
 /// Every target, by its name in `fuzz/Cargo.toml`, with its body.
-pub const TARGETS: &[(&str, Body)] = &[];
+pub const TARGETS: &[(&str, Body)] = &[
+    ("mesh_obj", mesh::obj),
+    ("mesh_ply", mesh::ply),
+    ("mesh_off", mesh::off),
+    ("bvh_structured", bvh::structured),
+];
 
 /// An upper bound on the heap one call may hold at its peak: `fixed + per_byte × len` bytes
 /// for an input of `len` bytes.
@@ -65,7 +72,9 @@ impl Budget {
     /// # Panics
     /// If the bound is exceeded; `what` names the call in the message.
     pub fn check<T>(self, what: &str, len: usize, call: impl FnOnce() -> T) -> T {
-        let guard = MEASURE.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let guard = MEASURE
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         let before = HEAP.current_usage();
         HEAP.reset_peak_usage();
         let result = call();

@@ -7,6 +7,55 @@
 /// The seed inputs of target `name` (empty for a target without real files).
 #[must_use]
 pub fn seeds(name: &str) -> Vec<Vec<u8>> {
-    let _ = name;
-    Vec::new()
+    match name {
+        "mesh_obj" | "mesh_ply" | "mesh_off" | "bvh_structured" => mesh_seeds(name),
+        _ => Vec::new(),
+    }
+}
+
+/// Small closed meshes (an icosphere, a subdivided box, a tetrahedron), the OBJ test
+/// fixture, and the head of the built-in bunny's OFF file.
+fn mesh_seeds(name: &str) -> Vec<Vec<u8>> {
+    use crate::mesh::write::{self, Ply};
+    use sss_harness::mesh::builtin::{box_mesh, icosphere};
+    use sss_harness::mesh::Mesh;
+    use sss_kernel::Vec3;
+
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let tetrahedron = Mesh {
+        positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z],
+        triangles: vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
+    };
+    let meshes = [
+        icosphere(1, 1.0, Vec3::new(0.1, -0.2, 0.3)),
+        box_mesh(Vec3::new(-1.0, -2.0, -0.5), Vec3::new(1.0, 0.0, 0.5), 1),
+        tetrahedron,
+    ];
+    let mut out = Vec::new();
+    for m in &meshes {
+        match name {
+            "mesh_obj" => out.push(write::obj(m)),
+            "mesh_ply" => {
+                for e in [Ply::Ascii, Ply::LittleEndian, Ply::BigEndian] {
+                    out.push(write::ply(m, e));
+                }
+            }
+            "mesh_off" => out.push(write::off(m)),
+            _ => {}
+        }
+    }
+    match name {
+        "mesh_obj" => {
+            if let Ok(b) = std::fs::read(root.join("tests/fixtures/ellipsoid.obj")) {
+                out.push(b);
+            }
+        }
+        "mesh_off" => {
+            if let Ok(b) = std::fs::read(root.join("assets/bunny.off")) {
+                out.push(b[..b.len().min(16 << 10)].to_vec());
+            }
+        }
+        _ => {}
+    }
+    out
 }
