@@ -4,10 +4,10 @@
 //!
 //! The properties, for each query (origin, direction, \[t_min, t_max\], facing) and point:
 //! * [`Bvh::closest_hit`] equals [`Bvh::closest_hit_brute_force`]: both miss, or both hit
-//!   at the same t (equal as numbers, zeros of either sign alike: the same watertight test
-//!   on the same f32 values); the triangles may differ only on an exact tie, so the BVH's
-//!   triangle is among the brute force's crossings ([`Bvh::all_hits_brute_force`]) at that
-//!   t. The one exception: the BVH may miss a brute-force crossing that an f64 test does
+//!   at the same t (the same watertight test on the same f32 values), up to
+//!   [`T_ROUNDINGS`] roundings of t where the box tests' rounding hides the nearer of two
+//!   crossings that close; where the triangles or the t differ, the BVH's triangle is among
+//!   the brute force's crossings ([`Bvh::all_hits_brute_force`]) at the BVH's t. The one exception: the BVH may miss a brute-force crossing that an f64 test does
 //!   not confirm (a crossing that rounding alone makes, which the box tests exclude: seen
 //!   on slivers across large coordinates; see [`CONFIRM_MARGIN`]). The hit's t lies in
 //!   \[t_min, t_max\], and t, point, normal and barycentrics are finite. (Compared for
@@ -63,6 +63,12 @@ pub struct Ray {
     /// Which crossings count.
     pub facing: Facing,
 }
+
+/// How many f32 roundings of t the BVH's closest hit may lie beyond the brute force's: the
+/// box tests' entry distances round too, so of two crossings less than that apart the
+/// BVH may skip the nearer one's box (seen at t ≈ 10¹⁸, where crossings 0.02 apart have
+/// the same t to a rounding).
+pub const T_ROUNDINGS: f32 = 4.0;
 
 /// The least barycentric coordinate (in f64) for which a brute-force crossing counts as
 /// confirmed, so that the BVH must find it too (see [`confirmed`]).
@@ -243,8 +249,8 @@ fn check_ray(bvh: &Bvh, ray: &Ray, exact: bool, magnitude: f32) {
     };
     match (&hit, &reference) {
         (None, None) => {}
-        (Some(h), Some(r)) if h.t == r.t => {
-            if h.triangle != r.triangle {
+        (Some(h), Some(r)) if (h.t - r.t).abs() <= T_ROUNDINGS * f32::EPSILON * r.t.abs() => {
+            if h.triangle != r.triangle || h.t != r.t {
                 let mut all = Vec::new();
                 bvh.all_hits_brute_force(origin, direction, t_min, t_max, usize::MAX, &mut all);
                 assert!(
