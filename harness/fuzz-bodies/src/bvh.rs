@@ -37,7 +37,7 @@ use crate::Budget;
 /// The heap that [`Bvh::new`] may hold at its peak, per triangle (the `len` of
 /// [`Budget::check`] is the number of triangles): the build's boxes, centroids and binary
 /// nodes, the two 4-wide trees and the leaf packets. Measured: 1.3 kB for one triangle,
-/// at most 450 bytes a triangle from 4 triangles on (on the seeds, the fuzz corpora and
+/// at most 458 bytes a triangle from 4 triangles on (on the seeds, the fuzz corpora and
 /// soups of up to 4096 triangles, distinct or all identical); the bound allows about
 /// twice that.
 pub const BVH_BUDGET: Budget = Budget {
@@ -160,7 +160,7 @@ pub fn check_queries(mesh: &Mesh, rays: &[Ray], points: &[Vec3]) {
         }
     }
     for ray in rays {
-        check_ray(&bvh, ray, exact, magnitude);
+        check_ray(&bvh, ray, exact);
     }
     for &p in points {
         check_point(&bvh, p, exact, magnitude);
@@ -199,7 +199,7 @@ pub fn check_queries(mesh: &Mesh, rays: &[Ray], points: &[Vec3]) {
     }
 }
 
-fn check_ray(bvh: &Bvh, ray: &Ray, exact: bool, magnitude: f32) {
+fn check_ray(bvh: &Bvh, ray: &Ray, exact: bool) {
     let Ray {
         origin,
         direction,

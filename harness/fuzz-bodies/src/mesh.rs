@@ -22,18 +22,19 @@ use crate::Budget;
 /// covers the densest inputs: a face of two bytes an index (`f 1 1 1 …`) gives a triangle
 /// (12 bytes) for every two bytes, in the parser's lists and in the mesh, with the doubling
 /// of a growing `Vec`. The fixed part covers the PLY reader's preallocation of a list (at
-/// most 65,536 entries of up to 8 bytes, whatever count the file claims). Measured: at
-/// most 526 kB for inputs under 256 bytes (a PLY list of `double`s claiming 2³² − 1
-/// entries) and 25 bytes per input byte above that (an OBJ fan), on the seeds, crafted
-/// dense inputs and the fuzz corpora; the bound allows about twice that.
+/// most 65,536 entries of up to 8 bytes, whatever count the file claims). Measured on the
+/// seeds, crafted dense inputs and 6,300 fuzz corpus files: at most 526 kB for inputs
+/// under 2 KiB (a PLY list of `double`s claiming 2³² − 1 entries) and 25 bytes per input
+/// byte above that (an OBJ fan); the bound allows about twice that.
 pub const PARSE_BUDGET: Budget = Budget {
     fixed: 1 << 20,
     per_byte: 64,
 };
 
 /// The heap [`Mesh::validate`] may hold at its peak, per element (`len` = vertices +
-/// triangles): three edge uses per triangle and their groups. Measured: at most 67 bytes
-/// per element and 384 bytes for the smallest meshes; the bound allows about twice that.
+/// triangles): three edge uses per triangle and their groups. Measured: at most 82 bytes
+/// per element, and 784 bytes for meshes of fewer than 16 elements; the bound allows about
+/// twice that.
 pub const VALIDATE_BUDGET: Budget = Budget {
     fixed: 4 << 10,
     per_byte: 160,
