@@ -27,7 +27,9 @@ use std::sync::Mutex;
 
 use peak_alloc::PeakAlloc;
 
+pub mod bvh;
 pub mod capi;
+pub mod mesh;
 pub mod scene;
 pub mod seeds;
 pub mod shard;
@@ -53,6 +55,10 @@ pub const TARGETS: &[(&str, Body)] = &[
     ("capi_misc", capi::misc),
     ("capi_walk", capi::walk),
     ("capi_eye", capi::eye),
+    ("mesh_obj", mesh::obj),
+    ("mesh_ply", mesh::ply),
+    ("mesh_off", mesh::off),
+    ("bvh_structured", bvh::structured),
 ];
 
 /// An upper bound on the heap one call may hold at its peak: `fixed + per_byte × len` bytes
