@@ -84,14 +84,10 @@ impl Budget {
     /// # Panics
     /// If the bound is exceeded; `what` names the call in the message.
     pub fn check<T>(self, what: &str, len: usize, call: impl FnOnce() -> T) -> T {
-        let guard = MEASURE
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
-        let before = HEAP.current_usage();
-        HEAP.reset_peak_usage();
-        let result = call();
-        let peak = HEAP.peak_usage().saturating_sub(before);
-        drop(guard);
+        let (result, peak) = peak_heap(call);
+        if RECORDING.load(std::sync::atomic::Ordering::Relaxed) {
+            PEAKS.with(|p| p.borrow_mut().push((what.to_string(), len, peak)));
+        }
         let bound = self.bound(len);
         assert!(
             peak <= bound,
@@ -102,6 +98,45 @@ impl Budget {
         );
         result
     }
+}
+
+/// Whether [`Budget::check`] records its measurements ([`record_peaks`]).
+static RECORDING: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// From now on, [`Budget::check`] records every measurement for [`take_peaks`] (off by
+/// default, so that a long fuzzing run keeps nothing).
+pub fn record_peaks() {
+    RECORDING.store(true, std::sync::atomic::Ordering::Relaxed);
+}
+
+thread_local! {
+    /// Every measured call of this thread: (what, input length, peak heap in bytes).
+    static PEAKS: std::cell::RefCell<Vec<(String, usize, usize)>> = const {
+        std::cell::RefCell::new(Vec::new())
+    };
+}
+
+/// Runs `call` and returns its result with the heap it held at its peak, in bytes above
+/// what was held before it (process-wide: the caller keeps other threads quiet).
+pub fn peak_heap<T>(call: impl FnOnce() -> T) -> (T, usize) {
+    let guard = MEASURE
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let before = HEAP.current_usage();
+    HEAP.reset_peak_usage();
+    let result = call();
+    let peak = HEAP.peak_usage().saturating_sub(before);
+    drop(guard);
+    (result, peak)
+}
+
+/// The measurements [`Budget::check`] made on this thread since the last call (after
+/// [`record_peaks`]), taken:
+/// (what, input length, peak heap in bytes). For measuring the budgets
+/// (`examples/peaks.rs`).
+#[must_use]
+pub fn take_peaks() -> Vec<(String, usize, usize)> {
+    PEAKS.with(|p| std::mem::take(&mut *p.borrow_mut()))
 }
 
 /// The body of target `name`, if there is one.

@@ -18,7 +18,8 @@ use sss_kernel::Medium;
 use crate::Budget;
 
 /// The heap reading one partial may hold: the file itself, its parsed JSON header and
-/// trailer (a few dozen bytes per byte of JSON) and the copy a re-encoding makes.
+/// trailer (a few dozen bytes per byte of JSON at most) and the copy a re-encoding makes.
+/// Measured on the corpus: 8.5 kB for files under 4 KiB, 4.4 bytes per byte above.
 pub const PARTIAL_BUDGET: Budget = Budget {
     fixed: 64 << 10,
     per_byte: 64,
@@ -27,6 +28,7 @@ pub const PARTIAL_BUDGET: Budget = Budget {
 /// The heap a merge may hold: the files' bytes and headers as [`PARTIAL_BUDGET`], and the
 /// merged tallies or film, which a header may only claim as large as the payload of a
 /// partial that holds data backs them (a decoded record is at most 8 times its bytes).
+/// Measured on the corpus: 12.6 kB for sets under 4 KiB, 3.3 bytes per byte above.
 pub const MERGE_BUDGET: Budget = Budget {
     fixed: 256 << 10,
     per_byte: 96,
