@@ -70,6 +70,8 @@ use std::path::Path;
 use crate::render::{Scene, ShadowRoulette, Transport};
 
 mod build;
+
+pub use build::MESH_SPAN;
 mod file;
 
 use file::SceneFile;
