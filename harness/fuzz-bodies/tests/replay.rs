@@ -41,6 +41,14 @@ fn every_target_has_a_fuzz_target_file_and_a_bin_entry() {
     let _serial = serial();
     let fuzz = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz");
     let manifest = std::fs::read_to_string(fuzz.join("Cargo.toml")).expect("fuzz/Cargo.toml");
+    // Each [[bin]] table names one target (two names in one table do not parse).
+    for table in manifest.split("[[bin]]").skip(1) {
+        let names = table.lines().filter(|l| l.starts_with("name = ")).count();
+        assert_eq!(
+            names, 1,
+            "a [[bin]] table of fuzz/Cargo.toml with {names} names:{table}"
+        );
+    }
     for (target, _) in TARGETS {
         let file = fuzz.join(format!("fuzz_targets/{target}.rs"));
         let text =
