@@ -71,7 +71,7 @@ pub struct Ray {
 pub const T_ROUNDINGS: f32 = 4.0;
 
 /// The least barycentric coordinate (in f64) for which a brute-force crossing counts as
-/// confirmed, so that the BVH must find it too (see [`confirmed`]).
+/// confirmed, so that the BVH must find it too (see `confirmed`).
 pub const CONFIRM_MARGIN: f64 = 1e-4;
 
 /// Whether the ray crosses the triangle in f64 (Möller–Trumbore on the f32 corners), with
@@ -541,7 +541,7 @@ fn ray(u: &mut Unstructured, mesh: &Mesh, wild: bool) -> Result<Ray> {
     })
 }
 
-/// The `bvh_structured` body: a mesh generated from the bytes ([`mesh`]: hostile
+/// The `bvh_structured` body: a mesh generated from the bytes (`mesh`: hostile
 /// coordinates ±10³⁰, ±10²⁰ multiples and subnormals, degenerate, zero-area, duplicated,
 /// non-manifold and inverted triangles, fans, up to [`MAX_BVH_TRIANGLES`] copies of one
 /// triangle; NaN and infinite coordinates when the first byte is odd), built into a BVH
