@@ -47,6 +47,7 @@ pub type Body = fn(&[u8]);
 /// Every target, by its name in `fuzz/Cargo.toml`, with its body.
 pub const TARGETS: &[(&str, Body)] = &[
     ("scene_toml", scene::scene_toml),
+    ("scene_structured", scene::scene_structured),
     ("shard_partial", shard::shard_partial),
     ("shard_merge", shard::shard_merge),
     ("capi_medium", capi::medium),
