@@ -6,16 +6,17 @@
 # `cargo run -p sss-fuzz-bodies --example seed`), one after another on one core, with
 # libFuzzer's limits: 10 s per input (a slower input is a timeout), 2 GiB of RSS and of
 # a single allocation (beyond, an out-of-memory). Then measures each target's line
-# coverage of the code it hammers (`cargo fuzz coverage` over the corpus, `llvm-cov
-# report` on that code's files). Appends one tab-separated row per target to
-# fuzz/logs/campaign.tsv:
+# coverage of the code it hammers (fuzz/coverage.sh: `cargo fuzz coverage` over the
+# corpus, `llvm-cov report` on that code's files). Appends one tab-separated row per
+# target to fuzz/logs/campaign.tsv:
 #
-#     target  runs  seconds  exec_per_s  peak_rss_mb  corpus  result  lines_covered  of_lines  files
+#     target  runs  seconds  exec_per_s  peak_rss_mb  corpus  result  lines_covered  of_reached  of_all  files
 #
 # With MAX_SECONDS set, a target also stops after that many seconds (its row gives the
-# executions it reached). A crash, timeout or out-of-memory leaves its input in fuzz/artifacts/<target>/ and the
-# run goes on with the next target; the exit status is 1 if any target failed. Needs the
-# nightly toolchain with llvm-tools-preview (installed here if missing).
+# executions it reached). A crash, timeout or out-of-memory leaves its input in
+# fuzz/artifacts/<target>/ and the run goes on with the next target; the exit status is 1
+# if any target failed. Needs the nightly toolchain with llvm-tools-preview (installed
+# here if missing).
 set -uo pipefail
 cd "$(dirname "$0")"
 runs="${1:-10000000}"
@@ -28,21 +29,8 @@ targets=("$@")
 cargo +nightly fuzz build -O || exit 1
 mkdir -p corpus logs
 (cd .. && cargo run -q -p sss-fuzz-bodies --example seed -- fuzz/corpus) || exit 1
-sysroot="$(rustc +nightly --print sysroot)"
-llvm_cov="$(find "$sysroot" -name llvm-cov -type f | head -1)"
 tsv=logs/campaign.tsv
-[ -f "$tsv" ] || printf 'target\truns\tseconds\texec_per_s\tpeak_rss_mb\tcorpus\tresult\tlines_covered\tof_lines\tfiles\n' >"$tsv"
-
-# The source files whose coverage a target's row reports: the code it exists to hammer.
-files_of() {
-    case "$1" in
-        scene_toml) echo 'harness/src/scene/' ;;
-        mesh_*|bvh_*) echo 'harness/src/mesh/' ;;
-        shard_*) echo 'harness/src/shard/' ;;
-        capi_*) echo 'kernel/capi/src/' ;;
-        *) echo 'kernel/src/' ;;
-    esac
-}
+[ -f "$tsv" ] || printf 'target\truns\tseconds\texec_per_s\tpeak_rss_mb\tcorpus\tresult\tlines_covered\tof_reached\tof_all\tfiles\n' >"$tsv"
 
 status=0
 for t in "${targets[@]}"; do
@@ -67,19 +55,11 @@ for t in "${targets[@]}"; do
         elif grep -q 'out-of-memory' "$log"; then result=out-of-memory
         else result=crash; fi
     fi
-    # Coverage of the corpus the run left (the merged, minimised inputs are not needed:
-    # coverage replays every file once).
-    covered='' total=''
-    dir=$(files_of "$t")
-    if cargo +nightly fuzz coverage "$t" "corpus/$t" >"logs/coverage-$t.log" 2>&1; then
-        bin=$(find target -path "*/coverage/*/release/$t" -type f | head -1)
-        report=$("$llvm_cov" report "$bin" -instr-profile="coverage/$t/coverage.profdata" \
-            2>/dev/null | grep -E "^(/[^ ]*/)?$dir|^[^ ]*${dir}" )
-        covered=$(awk '{n=NF; total+=$(n-2); missed+=$(n-1)} END {print total-missed}' <<<"$report")
-        total=$(awk '{n=NF; total+=$(n-2)} END {print total}' <<<"$report")
-    fi
+    # Coverage of the corpus the run left (fuzz/coverage.sh: covered, of the lines of the
+    # files reached, of all the lines of the target's code).
+    IFS=$'\t' read -r _ covered reached total dir < <(bash coverage.sh --run "$t") || true
     corpus=$(find "corpus/$t" -type f | wc -l)
-    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$t" "${executed:-?}" "$seconds" "${rate:-?}" \
-        "${rss:-?}" "$corpus" "$result" "${covered:-?}" "${total:-?}" "$dir" | tee -a "$tsv"
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$t" "${executed:-?}" "$seconds" "${rate:-?}" \
+        "${rss:-?}" "$corpus" "$result" "${covered:-?}" "${reached:-?}" "${total:-?}" "${dir:-?}" | tee -a "$tsv"
 done
 exit "$status"
