@@ -160,9 +160,10 @@ pub fn source_total(sigma_tr: f64, z: f64) -> f64 {
 /// Computed without cancellation, so thin rings keep full relative precision:
 /// `(1/2)(z/d_a) e^(−σtr d_a) · (−expm1(−σtr Δ + log1p(−Δ/d_b)))` with
 /// `Δ = d_b − d_a = (r_b − r_a)(r_b + r_a)/(d_a + d_b)`. r_b = +∞ gives the tail beyond
-/// r_a; r_a = 0, r_b = +∞ gives [`source_total`]. If r_a > r_b the result is the oriented
-/// integral, ≤ 0. z = 0 (a point mass at r = 0, module docs) gives 1/2 for r_a = 0 < r_b and
-/// 0 otherwise. Arguments are mapped as in [`DipolePair::new`].
+/// r_a (0 when r_a maps to the practical infinity too); r_a = 0, r_b = +∞ gives
+/// [`source_total`]. If r_a > r_b the result is the oriented integral, ≤ 0. z = 0 (a point
+/// mass at r = 0, module docs) gives 1/2 for r_a = 0 < r_b and 0 otherwise. Arguments are
+/// mapped as in [`DipolePair::new`].
 #[must_use]
 pub fn source_ring(sigma_tr: f64, z: f64, r_a: f64, r_b: f64) -> f64 {
     let (s, z, r_a, r_b) = (
@@ -187,7 +188,8 @@ fn ring_ordered(s: f64, z: f64, r_a: f64, r_b: f64) -> f64 {
     // (1/2)(z/d_a) e^(−σtr d_a): the complement of the CDF at r_a times the term's total.
     let head = 0.5 * (z / d_a) * libm::exp(-(s * d_a));
     if r_b >= LENGTH_MAX {
-        return head; // the tail: e^(−σtr d_b)/d_b = 0 at the practical infinity
+        // The tail: e^(−σtr d_b)/d_b = 0 at the practical infinity; nothing beyond it.
+        return if r_a >= LENGTH_MAX { 0.0 } else { head };
     }
     let delta = (r_b - r_a) * ((r_b + r_a) / (d_a + d_b));
     // 1 − (d_a/d_b) e^(−σtr Δ), with d_a/d_b = 1 − Δ/d_b.

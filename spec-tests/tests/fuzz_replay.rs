@@ -109,6 +109,29 @@ mod kernel_regressions {
     use sss_kernel::walk::{photon_walk, refract_in, Method, PathStart, Tally, WalkConfig};
     use sss_kernel::{Medium, Vec3};
     #[test]
+    // previously the tail beyond r_a: both edges mapped to the practical infinity 1e300
+    // and the ring [1e300, 1e300) answered the tail (found through sss_pair_ring)
+    fn a_ring_beyond_the_practical_infinity_is_empty() {
+        use sss_kernel::dipole::source_ring;
+        for (sigma_tr, z) in [(0.0, 1e300), (0.0, 1.0), (1e-300, 1e299)] {
+            for (r_a, r_b) in [
+                (f64::INFINITY, f64::INFINITY),
+                (1e301, f64::INFINITY),
+                (1e306, 1e300),
+            ] {
+                let v = source_ring(sigma_tr, z, r_a, r_b);
+                assert_eq!(
+                    v, 0.0,
+                    "ring [{r_a}, {r_b}) of z = {z}, σtr = {sigma_tr}: {v}"
+                );
+            }
+        }
+        let pair = DipolePair::new(1e-300, 1e300, 1.0);
+        assert_eq!(pair.ring(f64::INFINITY, 1.37e306), 0.0);
+        assert!(pair.ring(1.0, f64::INFINITY) > 0.0);
+    }
+
+    #[test]
     // previously NaN: exp(−0 · ∞) (found through the C ABI's sss_transmittance)
     fn transmittance_without_extinction_is_one_at_any_distance() {
         use sss_kernel::flight::transmittance;
