@@ -26,8 +26,13 @@ if ! cargo fuzz --version >/dev/null 2>&1; then
     cargo install cargo-fuzz --locked || { echo "fuzzing failed: cannot install cargo-fuzz"; exit 1; }
 fi
 
+# FUZZ_DEV=1 builds the targets unoptimised (cargo fuzz --dev): the same checks (debug
+# assertions, overflow checks, AddressSanitizer) at a fraction of the build time, for
+# brief runs such as CI's; the default is cargo fuzz's optimised build.
+profile=()
+[ "${FUZZ_DEV:-0}" = 1 ] && profile=(--dev)
 targets=$(cargo +nightly fuzz list) || exit 1
-cargo +nightly fuzz build || exit 1
+cargo +nightly fuzz build "${profile[@]}" || exit 1
 mkdir -p corpus logs
 (cd .. && cargo run -q -p sss-fuzz-bodies --example seed -- fuzz/corpus >/dev/null) || exit 1
 status=0
@@ -39,7 +44,7 @@ for t in $targets; do
         cp -n regressions/"$t"/* "corpus/$t/" 2>/dev/null || true
     fi
     log="logs/$t.log"
-    cargo +nightly fuzz run "$t" "corpus/$t" -- -max_total_time="$seconds" -seed="$seed" \
+    cargo +nightly fuzz run "${profile[@]}" "$t" "corpus/$t" -- -max_total_time="$seconds" -seed="$seed" \
         -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -close_fd_mask=1 -print_final_stats=1 >"$log" 2>&1
     rc=$?
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
