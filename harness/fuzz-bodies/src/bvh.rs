@@ -249,7 +249,7 @@ fn check_ray(bvh: &Bvh, ray: &Ray, exact: bool) {
     };
     match (&hit, &reference) {
         (None, None) => {}
-        (Some(h), Some(r)) if (h.t - r.t).abs() <= T_ROUNDINGS * f32::EPSILON * r.t.abs() => {
+        (Some(h), Some(r)) if (h.t - r.t).abs() <= t_rounding(origin, direction, r.t) => {
             if h.triangle != r.triangle || h.t != r.t {
                 let mut all = Vec::new();
                 bvh.all_hits_brute_force(origin, direction, t_min, t_max, usize::MAX, &mut all);
@@ -266,6 +266,26 @@ fn check_ray(bvh: &Bvh, ray: &Ray, exact: bool) {
         (Some(h), Some(r)) if h.t > r.t && marginal(r) => {}
         (None, Some(r)) if marginal(r) => {}
         _ => panic!("closest_hit {ray:?}: BVH {hit:?}, brute force {reference:?}"),
+    }
+}
+
+/// How far apart the BVH's and the brute force's t of one closest crossing may be:
+/// [`T_ROUNDINGS`] roundings of the hit point, whose coordinates are as large as the
+/// origin's or t·|d| (a point 2.5e5 from the origin is known to 0.016), over |d|.
+fn t_rounding(origin: Vec3, direction: Vec3, t: f32) -> f32 {
+    // In f64: |d| and t·|d| may overflow f32.
+    let d = direction
+        .to_array()
+        .iter()
+        .map(|&x| f64::from(x) * f64::from(x))
+        .sum::<f64>()
+        .sqrt();
+    let reach = f64::from(origin.abs().max_element()) + f64::from(t.abs()) * d;
+    let rounding = f64::from(T_ROUNDINGS * f32::EPSILON) * (f64::from(t.abs()) + reach / d);
+    if rounding.is_finite() {
+        rounding as f32
+    } else {
+        0.0
     }
 }
 

@@ -693,7 +693,8 @@ SssStatus sss_pair_sample_radius(const struct SssDipolePair *pair,
 // The same walk, bit for bit, as `sss_kernel::walk::eye_walk` with the same inputs and
 // callback answers. Arguments are checked first, as for `sss_photon_walk`; returns
 // `SSS_OK`, or `SSS_ERR_CALLBACK` (summary written) if a callback answered outside its
-// contract.
+// contract, or answered radiances or irradiances so large that the summary's
+// `directional` or `diffuse` would overflow (that part is then 0).
 //
 // # Safety
 // Each pointer is NULL or points to a valid object of its type (`stream` and `out`

@@ -255,7 +255,8 @@ fn with_sampler<T>(f: impl FnOnce(&mut IncidenceSampler) -> T) -> T {
 /// The same walk, bit for bit, as `sss_kernel::walk::eye_walk` with the same inputs and
 /// callback answers. Arguments are checked first, as for `sss_photon_walk`; returns
 /// `SSS_OK`, or `SSS_ERR_CALLBACK` (summary written) if a callback answered outside its
-/// contract.
+/// contract, or answered radiances or irradiances so large that the summary's
+/// `directional` or `diffuse` would overflow (that part is then 0).
 ///
 /// # Safety
 /// Each pointer is NULL or points to a valid object of its type (`stream` and `out`
@@ -367,11 +368,22 @@ pub unsafe extern "C" fn sss_eye_walk(
             }
         }
     };
+    // Finite host answers can still be so large that the radiance overflows: a fault, and
+    // that part of the radiance is 0.
+    let overflow = |x: f64| {
+        if x.is_finite() {
+            x
+        } else {
+            fault(&faults);
+            0.0
+        }
+    };
+    let (directional, diffuse) = (overflow(summary.directional), overflow(summary.diffuse));
     let faults = faults.get();
     let record = SssEyeSummary {
         walk: SssWalkSummary::of(&summary.walk, faults),
-        directional: summary.directional,
-        diffuse: summary.diffuse,
+        directional,
+        diffuse,
     };
     // SAFETY: `out` is usable (checked) and writable (contract).
     unsafe { ptr::write(out, record) };
