@@ -101,3 +101,25 @@ fn pseudo_random_inputs() {
         }
     }
 }
+
+/// Inputs under `fuzz/known-bugs/<target>/` fail their body on a bug not fixed yet; each
+/// file moves to `fuzz/regressions/` with its fix. Run with `--ignored` to see them fail.
+#[test]
+#[ignore = "known bugs, not fixed yet: fuzz/known-bugs/"]
+fn known_bugs_still_fail() {
+    let _serial = serial();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/known-bugs");
+    for (target, body) in TARGETS {
+        let Ok(entries) = std::fs::read_dir(root.join(target)) else {
+            continue;
+        };
+        for file in entries.filter_map(|e| e.ok().map(|e| e.path())) {
+            let input = std::fs::read(&file).expect("readable");
+            assert!(
+                std::panic::catch_unwind(|| body(&input)).is_err(),
+                "{} no longer fails: move it to fuzz/regressions/{target}/",
+                file.display()
+            );
+        }
+    }
+}
