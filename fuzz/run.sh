@@ -26,9 +26,9 @@ if ! cargo fuzz --version >/dev/null 2>&1; then
     cargo install cargo-fuzz --locked || { echo "fuzzing failed: cannot install cargo-fuzz"; exit 1; }
 fi
 
-# FUZZ_DEV=1 builds the targets unoptimised (cargo fuzz --dev): the same checks (debug
-# assertions, overflow checks, AddressSanitizer) at a fraction of the build time, for
-# brief runs such as CI's; the default is cargo fuzz's optimised build.
+# FUZZ_DEV=1 builds the targets unoptimised (cargo fuzz --dev): the same checks at about
+# half the build time, but a scene with the built-in bunny then takes longer than the
+# 10 s an input may (a timeout), so CI uses the default optimised build.
 profile=()
 [ "${FUZZ_DEV:-0}" = 1 ] && profile=(--dev)
 targets=$(cargo +nightly fuzz list) || exit 1
