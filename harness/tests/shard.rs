@@ -485,24 +485,6 @@ fn merge_refuses_header_text_with_control_characters() {
     }
 }
 
-/// As [`refused`], for a merge with `--allow-partial`: its warning line about the
-/// incomplete set may come first, the refusal is the last line.
-fn refused_allowing_partial(out: &Output, needle: &str) {
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "expected a refusal: {stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    let last = stderr.lines().last().unwrap_or_default();
-    assert!(
-        last.starts_with("error: ") && last.contains(needle),
-        "{stderr:?} lacks {needle:?}"
-    );
-    assert!(
-        stderr.lines().count() <= 2,
-        "more than a warning and an error: {stderr}"
-    );
-    assert!(out.stdout.is_empty(), "printed a result: {out:?}");
-}
-
 /// A header may not make the merge allocate more than the files hold: rings beyond the
 /// limit are refused, and tallies are allocated only for a layout a partial with records
 /// has (an empty shard's header alone claims nothing).
@@ -515,7 +497,7 @@ fn merge_refuses_headers_that_claim_more_than_their_files_hold() {
     forge(&empty, &huge, |h| {
         h.run["bins"] = serde_json::json!(1_000_000_000_000_u64)
     });
-    refused_allowing_partial(
+    common::refused_allowing_partial(
         &merge(&[huge], &["--allow-partial"]),
         "invalid bins = 1000000000000: expected an integer from 1 to 100000",
     );
@@ -523,11 +505,11 @@ fn merge_refuses_headers_that_claim_more_than_their_files_hold() {
     forge(&empty, &many, |h| {
         h.run["bins"] = serde_json::json!(100_000)
     });
-    refused_allowing_partial(
+    common::refused_allowing_partial(
         &merge(&[many], &["--allow-partial"]),
         "no partial holds records of this run's layout (100000 rings",
     );
-    refused_allowing_partial(
+    common::refused_allowing_partial(
         &merge(&[empty], &["--allow-partial"]),
         "no partial holds records of this run's layout",
     );

@@ -507,24 +507,6 @@ fn merge_refuses_duplicate_overlapping_corrupt_and_truncated_partials() {
     ok(&merge(&[a, b, c], &["--out", out]), "the intact set");
 }
 
-/// As [`refused`], for a merge with `--allow-partial`: its warning line about the
-/// incomplete set may come first, the refusal is the last line.
-fn refused_allowing_partial(out: &Output, needle: &str) {
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "expected a refusal: {stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    let last = stderr.lines().last().unwrap_or_default();
-    assert!(
-        last.starts_with("error: ") && last.contains(needle),
-        "{stderr:?} lacks {needle:?}"
-    );
-    assert!(
-        stderr.lines().count() <= 2,
-        "more than a warning and an error: {stderr}"
-    );
-    assert!(out.stdout.is_empty(), "printed a result: {out:?}");
-}
-
 /// A header may not make the merge allocate more than the files hold: resolutions and
 /// samples per pixel beyond the renderer's limits are refused, and the film is allocated
 /// only for a layout that a partial with passes has (an empty shard's header alone claims
@@ -542,7 +524,7 @@ fn merge_refuses_headers_that_claim_more_than_their_files_hold() {
     forge(&empty, &wide, |h, _| {
         h.run["resolution"] = serde_json::json!([16384, 16384]);
     });
-    refused_allowing_partial(
+    common::refused_allowing_partial(
         &merge(&[wide], &out),
         "no partial holds a film of this render's layout (16384x16384)",
     );
@@ -550,7 +532,7 @@ fn merge_refuses_headers_that_claim_more_than_their_files_hold() {
     forge(&empty, &wider, |h, _| {
         h.run["resolution"] = serde_json::json!([16385, 1]);
     });
-    refused_allowing_partial(
+    common::refused_allowing_partial(
         &merge(&[wider], &out),
         "resolution 16385x1, expected 1 to 16384",
     );
@@ -558,7 +540,7 @@ fn merge_refuses_headers_that_claim_more_than_their_files_hold() {
     forge(&empty, &deep, |h, _| {
         h.run["spp"] = serde_json::json!(1_u64 << 31)
     });
-    refused_allowing_partial(
+    common::refused_allowing_partial(
         &merge(&[deep], &out),
         "invalid spp = 2147483648: expected an integer from 1 to 16777216",
     );

@@ -52,3 +52,22 @@ pub fn f(v: &Value, key: &str) -> f64 {
         .as_f64()
         .unwrap_or_else(|| panic!("{key} is not a number in {v}"))
 }
+
+/// Asserts a refusal (exit 2, no panic, nothing on stdout) of a merge with
+/// `--allow-partial`: its warning line about the incomplete set may come first, the
+/// refusal containing `needle` is the last line.
+pub fn refused_allowing_partial(out: &Output, needle: &str) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "expected a refusal: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let last = stderr.lines().last().unwrap_or_default();
+    assert!(
+        last.starts_with("error: ") && last.contains(needle),
+        "{stderr:?} lacks {needle:?}"
+    );
+    assert!(
+        stderr.lines().count() <= 2,
+        "more than a warning and an error: {stderr}"
+    );
+    assert!(out.stdout.is_empty(), "printed a result: {out:?}");
+}
