@@ -33,6 +33,9 @@ enum Command {
     Wedge(cli::wedge::WedgeArgs),
     /// Every experiment (E1–E5) with plots, images, JSON and a report.md.
     Figures(cli::figures::FiguresArgs),
+    /// The hybrid's accuracy/speed frontier: every hand-off model at a range of core
+    /// depths on E3, E4 and E5, its bias and time to 5 % and 1 % relative RMSE.
+    Frontier(cli::frontier::FrontierArgs),
     /// Speed benchmarks: photons/s and events/s on E1 (one thread), hybrid/MC ratios,
     /// 1 -> N thread scaling, E5 samples/s; markdown tables or JSON.
     Bench(cli::bench::BenchArgs),
@@ -48,6 +51,7 @@ fn main() -> ExitCode {
         Command::Shadow(args) => cli::shadow::run(args),
         Command::Wedge(args) => cli::wedge::run(args),
         Command::Figures(args) => cli::figures::run(args),
+        Command::Frontier(args) => cli::frontier::run(args),
         Command::Bench(args) => cli::bench::run(args),
     };
     match result {

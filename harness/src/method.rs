@@ -11,16 +11,20 @@
 //! | method | name | family |
 //! |---|---|---|
 //! | pure Monte Carlo | `mc` | `mc` |
-//! | hybrid, paper placement | `hybrid-paper` (also `hybrid`) | `hybrid` |
-//! | hybrid, nearest placement | `hybrid-nearest` | `hybrid` |
+//! | hybrid, nearest placement, diffusion exit, core depth 5ℓ' | `hybrid` | `hybrid` |
+//! | hybrid, paper placement, diffusion exit, core depth 5ℓ' | `hybrid-paper-diffusion` | `hybrid` |
+//! | the paper's hybrid: paper placement, diffuse exit | `hybrid-paper` | `hybrid` |
+//! | hybrid, nearest placement, diffuse exit | `hybrid-nearest` | `hybrid` |
 //! | Jensen et al. 2001, S⁽¹⁾ connected per sample point | `jensen` | `jensen` |
 //! | Jensen, S⁽¹⁾'s light taken at the entry point | `jensen-at-entry` | `jensen` |
 //! | the dipole's closed form alone (E1) | `dipole` | `dipole` |
 //!
-//! `hybrid` parses as the hybrid with the default placement (`paper`); a separate
-//! `--placement` (or the scene's `placement` key) replaces a hybrid's placement
-//! ([`Method::with_placement`]). The *family* is what the E1 and E2 JSON print as
-//! `"method"`, beside a separate `"placement"`.
+//! The exit model (method §6.14) says with which angular distribution the hand-off's light
+//! crosses the surface; it matters to eye paths only, so E1 and E2, which tally photon
+//! exitance, take the diffuse-exit hybrids. A separate `--placement` (or the scene's
+//! `placement` key) replaces a hybrid's placement ([`Method::with_placement`]), and
+//! `--core-depth` its core depth ([`Method::core_depth`] is the default). The *family* is
+//! what the E1 and E2 JSON print as `"method"`, beside a separate `"placement"`.
 
 use std::fmt;
 use std::str::FromStr;
@@ -29,7 +33,12 @@ use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::ValueEnum;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+pub use sss_kernel::exit::ExitModel;
 pub use sss_kernel::hybrid::SourcePlacement as Placement;
+
+/// The core depth factor of the diffusion-exit hybrids: the core is 5ℓ' deep (the
+/// accuracy/speed frontier of method §9.8 chose it).
+pub const DIFFUSION_CORE_DEPTH: f32 = 5.0;
 
 /// Where Jensen's single-scattering term S⁽¹⁾ meets the light.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -52,8 +61,12 @@ pub enum SingleScatter {
 pub enum Method {
     /// Pure Monte Carlo: paths run until they leave, are absorbed or are truncated.
     MonteCarlo,
-    /// The hybrid method (method §6) with the given source placement.
+    /// The hybrid method (method §6) with the given source placement and the paper's
+    /// diffuse exit, at core depth ℓ'.
     Hybrid(Placement),
+    /// The hybrid with the given source placement and the diffusion exit of method
+    /// §6.14, at core depth [`DIFFUSION_CORE_DEPTH`]·ℓ'.
+    HybridDiffusionExit(Placement),
     /// Jensen et al. 2001: S⁽¹⁾ + S_d, with S⁽¹⁾'s light evaluated as given.
     Jensen(SingleScatter),
     /// The Jensen dipole's diffusion term alone, in closed form (no paths): E1's
@@ -63,8 +76,10 @@ pub enum Method {
 
 impl Method {
     /// Every method, in the order of the table in the module docs.
-    pub const ALL: [Self; 6] = [
+    pub const ALL: [Self; 8] = [
         Self::MonteCarlo,
+        Self::HybridDiffusionExit(Placement::Nearest),
+        Self::HybridDiffusionExit(Placement::Paper),
         Self::Hybrid(Placement::Paper),
         Self::Hybrid(Placement::Nearest),
         Self::Jensen(SingleScatter::Connected),
@@ -73,23 +88,30 @@ impl Method {
     ];
 
     /// The methods that render an image: every one but the dipole's closed form (E1's).
-    pub const RENDERED: [Self; 5] = [
+    pub const RENDERED: [Self; 7] = [
         Self::MonteCarlo,
+        Self::HybridDiffusionExit(Placement::Nearest),
+        Self::HybridDiffusionExit(Placement::Paper),
         Self::Hybrid(Placement::Paper),
         Self::Hybrid(Placement::Nearest),
         Self::Jensen(SingleScatter::Connected),
         Self::Jensen(SingleScatter::AtEntry),
     ];
 
-    /// The hybrid with the default placement.
-    pub const HYBRID: Self = Self::Hybrid(Placement::Paper);
+    /// The hybrid that renders by default (`hybrid`): nearest placement, diffusion exit.
+    pub const HYBRID: Self = Self::HybridDiffusionExit(Placement::Nearest);
 
-    /// The method's one name: `mc`, `hybrid-paper`, `hybrid-nearest`, `jensen`,
-    /// `jensen-at-entry` or `dipole`.
+    /// The paper's hybrid (`hybrid-paper`): paper placement, diffuse exit, core depth ℓ'.
+    pub const HYBRID_PAPER: Self = Self::Hybrid(Placement::Paper);
+
+    /// The method's one name: `mc`, `hybrid`, `hybrid-paper-diffusion`, `hybrid-paper`,
+    /// `hybrid-nearest`, `jensen`, `jensen-at-entry` or `dipole`.
     #[must_use]
     pub const fn name(self) -> &'static str {
         match self {
             Self::MonteCarlo => "mc",
+            Self::HybridDiffusionExit(Placement::Nearest) => "hybrid",
+            Self::HybridDiffusionExit(Placement::Paper) => "hybrid-paper-diffusion",
             Self::Hybrid(Placement::Paper) => "hybrid-paper",
             Self::Hybrid(Placement::Nearest) => "hybrid-nearest",
             Self::Jensen(SingleScatter::Connected) => "jensen",
@@ -104,7 +126,7 @@ impl Method {
     pub const fn family(self) -> &'static str {
         match self {
             Self::MonteCarlo => "mc",
-            Self::Hybrid(_) => "hybrid",
+            Self::Hybrid(_) | Self::HybridDiffusionExit(_) => "hybrid",
             Self::Jensen(_) => "jensen",
             Self::Dipole => "dipole",
         }
@@ -114,7 +136,29 @@ impl Method {
     #[must_use]
     pub const fn placement(self) -> Option<Placement> {
         match self {
-            Self::Hybrid(p) => Some(p),
+            Self::Hybrid(p) | Self::HybridDiffusionExit(p) => Some(p),
+            _ => None,
+        }
+    }
+
+    /// The hybrid's exit model (`None` for the others).
+    #[must_use]
+    pub const fn exit(self) -> Option<ExitModel> {
+        match self {
+            Self::Hybrid(_) => Some(ExitModel::Diffuse),
+            Self::HybridDiffusionExit(_) => Some(ExitModel::Diffusion),
+            _ => None,
+        }
+    }
+
+    /// The hybrid's default core depth factor k (the core is k·ℓ' deep, method §6.2): 1
+    /// for the paper's diffuse-exit hybrids, [`DIFFUSION_CORE_DEPTH`] for the
+    /// diffusion-exit ones; `None` for the others.
+    #[must_use]
+    pub const fn core_depth(self) -> Option<f32> {
+        match self {
+            Self::Hybrid(_) => Some(1.0),
+            Self::HybridDiffusionExit(_) => Some(DIFFUSION_CORE_DEPTH),
             _ => None,
         }
     }
@@ -125,6 +169,7 @@ impl Method {
     pub const fn with_placement(self, placement: Placement) -> Self {
         match self {
             Self::Hybrid(_) => Self::Hybrid(placement),
+            Self::HybridDiffusionExit(_) => Self::HybridDiffusionExit(placement),
             other => other,
         }
     }
@@ -141,7 +186,9 @@ impl Method {
     pub const fn walk(self) -> Option<sss_kernel::walk::Method> {
         match self {
             Self::MonteCarlo => Some(sss_kernel::walk::Method::MonteCarlo),
-            Self::Hybrid(p) => Some(sss_kernel::walk::Method::Hybrid(p)),
+            Self::Hybrid(p) | Self::HybridDiffusionExit(p) => {
+                Some(sss_kernel::walk::Method::Hybrid(p))
+            }
             Self::Jensen(_) | Self::Dipole => None,
         }
     }
@@ -151,11 +198,17 @@ impl Method {
     pub const fn help(self) -> &'static str {
         match self {
             Self::MonteCarlo => "Pure Monte Carlo",
+            Self::HybridDiffusionExit(Placement::Nearest) => {
+                "Hybrid, centred on the surface point nearest the source, diffusion exit, core 5ℓ' deep (the default)"
+            }
+            Self::HybridDiffusionExit(Placement::Paper) => {
+                "Hybrid, the paper's placement (centred on the entry point), diffusion exit, core 5ℓ' deep"
+            }
             Self::Hybrid(Placement::Paper) => {
-                "Hybrid, the paper's source placement (centred on the entry point); also `hybrid`"
+                "The paper's hybrid: centred on the entry point, diffuse exit, core ℓ' deep"
             }
             Self::Hybrid(Placement::Nearest) => {
-                "Hybrid, centred on the surface point nearest the source"
+                "Hybrid, centred on the surface point nearest the source, diffuse exit, core ℓ' deep"
             }
             Self::Jensen(SingleScatter::Connected) => {
                 "Jensen et al. 2001 (S⁽¹⁾ + S_d), S⁽¹⁾ connected to the light per sample point (method §5)"
@@ -180,6 +233,36 @@ impl Method {
                 names(accepted)
             ))
         }
+    }
+}
+
+/// A core depth factor k as the scene or the command line gives it: finite, from 0.1 to
+/// 100 (in ℓ').
+///
+/// # Errors
+/// `core_depth = VALUE: expected …` naming the value.
+pub fn check_core_depth(k: f64) -> Result<f32, String> {
+    if k.is_finite() && (0.1..=100.0).contains(&k) {
+        Ok(k as f32)
+    } else {
+        Err(format!(
+            "core_depth = {k}: expected a number of transport mean free paths from 0.1 to 100"
+        ))
+    }
+}
+
+/// A method's name as the photon-tracing experiments (E1's `sss slab`, the Python
+/// `slab`) read it: there `hybrid` is the paper's hybrid, `hybrid-paper`. Their tallies
+/// are exitance, in which the exit models of method §6.14 do not enter; the other names
+/// as [`Method::from_str`].
+///
+/// # Errors
+/// [`UnknownName`] naming the value.
+pub fn parse_for_photons(name: &str) -> Result<Method, UnknownName> {
+    if name == "hybrid" {
+        Ok(Method::HYBRID_PAPER)
+    } else {
+        name.parse()
     }
 }
 
@@ -216,18 +299,15 @@ pub struct UnknownName {
 impl FromStr for Method {
     type Err = UnknownName;
 
-    /// A method's name, or `hybrid` for the hybrid with the default placement.
+    /// A method's name.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        if s == "hybrid" {
-            return Ok(Self::HYBRID);
-        }
         Self::ALL
             .into_iter()
             .find(|m| m.name() == s)
             .ok_or_else(|| UnknownName {
                 what: "method",
                 value: s.to_string(),
-                expected: format!("hybrid, {}", names(&Self::ALL)),
+                expected: names(&Self::ALL),
             })
     }
 }
@@ -238,12 +318,7 @@ impl ValueEnum for Method {
     }
 
     fn to_possible_value(&self) -> Option<PossibleValue> {
-        let value = PossibleValue::new(self.name()).help(self.help());
-        Some(if *self == Self::HYBRID {
-            value.alias("hybrid")
-        } else {
-            value
-        })
+        Some(PossibleValue::new(self.name()).help(self.help()))
     }
 }
 
@@ -260,8 +335,7 @@ impl<'de> Deserialize<'de> for Method {
     }
 }
 
-/// clap: a parser for an option that takes one of `accepted` (their names, with help, and
-/// `hybrid` too where the hybrid with the default placement is accepted).
+/// clap: a parser for an option that takes one of `accepted` (their names, with help).
 #[must_use]
 pub fn parser(accepted: &'static [Method]) -> impl TypedValueParser<Value = Method> {
     PossibleValuesParser::new(accepted.iter().filter_map(ValueEnum::to_possible_value))
@@ -330,6 +404,11 @@ mod tests {
             assert_eq!(m.to_string(), m.name());
         }
         assert_eq!("hybrid".parse::<Method>(), Ok(Method::HYBRID));
+        assert_eq!(Method::HYBRID.exit(), Some(ExitModel::Diffusion));
+        assert_eq!(Method::HYBRID_PAPER.name(), "hybrid-paper");
+        assert_eq!(Method::HYBRID_PAPER.exit(), Some(ExitModel::Diffuse));
+        assert_eq!(Method::HYBRID_PAPER.core_depth(), Some(1.0));
+        assert_eq!(Method::HYBRID.core_depth(), Some(DIFFUSION_CORE_DEPTH));
         let e = "pt".parse::<Method>().unwrap_err().to_string();
         assert!(e.contains("\"pt\"") && e.contains("jensen-at-entry"), "{e}");
     }
@@ -342,8 +421,12 @@ mod tests {
             .to_string()
             .contains("far"));
         assert_eq!(
-            Method::HYBRID.with_placement(Placement::Nearest),
+            Method::HYBRID_PAPER.with_placement(Placement::Nearest),
             Method::Hybrid(Placement::Nearest)
+        );
+        assert_eq!(
+            Method::HYBRID.with_placement(Placement::Paper).name(),
+            "hybrid-paper-diffusion"
         );
         assert_eq!(
             Method::MonteCarlo.with_placement(Placement::Nearest),
@@ -358,7 +441,7 @@ mod tests {
         assert_eq!(Method::Dipole.walk(), None);
         assert!(!Method::Dipole.traces_paths());
         let e = Method::Dipole
-            .accepted_in("method", &[Method::MonteCarlo, Method::HYBRID])
+            .accepted_in("method", &[Method::MonteCarlo, Method::HYBRID_PAPER])
             .unwrap_err();
         assert_eq!(
             e,

@@ -106,12 +106,15 @@ fn quick_bench_reports_every_group_with_sane_answers() {
         );
     }
 
-    // E5: thick and thin, three methods each.
+    // E5: thick and thin, four methods each.
     let e5 = rows(&v, "e5");
-    assert_eq!(e5.len(), 6);
+    assert_eq!(e5.len(), 8);
     for (i, r) in e5.iter().enumerate() {
-        assert_eq!(r["variant"], ["thick", "thin"][i / 3]);
-        assert_eq!(r["method"], ["mc", "hybrid", "jensen"][i % 3]);
+        assert_eq!(r["variant"], ["thick", "thin"][i / 4]);
+        assert_eq!(
+            r["method"],
+            ["mc", "hybrid", "hybrid-paper", "jensen"][i % 4]
+        );
         assert_eq!(r["samples"], 16 * 16);
         positive(r, "samples_per_s");
     }
@@ -121,7 +124,7 @@ fn quick_bench_reports_every_group_with_sane_answers() {
 fn only_runs_the_named_groups_and_markdown_has_the_tables() {
     let v = sss_json(&["bench", "--quick", "--only", "e5"]);
     assert!(v["walk"].is_null() && v["scaling"].is_null());
-    assert_eq!(rows(&v, "e5").len(), 6);
+    assert_eq!(rows(&v, "e5").len(), 8);
 
     let out = sss(&["bench", "--only", "walk", "--photons", "4096"]);
     assert!(out.status.success());

@@ -301,7 +301,7 @@ fn assert_agrees(r: &Agreement, what: &str, independent: bool) {
 #[ignore = "needs the Embree host, built by CMake (module docs)"]
 fn embree_host_agrees_with_sss_render_on_the_builtin_bunny() {
     let scene = "harness/scenes/bunny-builtin-anchor-thin.toml";
-    for (method, name) in [(Method::MonteCarlo, "mc"), (Method::HYBRID, "hybrid")] {
+    for (method, name) in [(Method::MonteCarlo, "mc"), (Method::HYBRID_PAPER, "hybrid")] {
         let r = agreement(scene, method, name, (64, 64), 4, 8, 16, &[0, 8]);
         assert_agrees(&r[0], name, false);
         assert_agrees(&r[1], name, true);
@@ -325,7 +325,7 @@ fn embree_host_agrees_with_sss_render_on_a_scene_from_the_environment() {
         let method = if name == "mc" {
             Method::MonteCarlo
         } else {
-            Method::HYBRID
+            Method::HYBRID_PAPER
         };
         let found = agreement(
             &scene,

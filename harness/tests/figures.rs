@@ -52,6 +52,7 @@ fn figures_tiny_writes_the_report_and_files() {
     }
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("e5-bunny.json")).unwrap()).unwrap();
-    assert_eq!(json["e5"].as_array().unwrap().len(), 8);
+    // Per variant: the reference, then mc, hybrid, hybrid-paper and jensen.
+    assert_eq!(json["e5"].as_array().unwrap().len(), 10);
     let _ = std::fs::remove_dir_all(&dir);
 }

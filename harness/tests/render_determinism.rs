@@ -142,6 +142,8 @@ fn the_cli_writes_the_same_pixels_for_one_and_two_threads() {
             scene,
             "--method",
             "hybrid",
+            "--core-depth",
+            "1",
             "--spp",
             "8",
             "--threads",
@@ -155,7 +157,8 @@ fn the_cli_writes_the_same_pixels_for_one_and_two_threads() {
             attrs.contains(&("sss.spp".to_string(), "8".to_string())),
             "{attrs:?}"
         );
-        assert!(attrs.contains(&("sss.method".to_string(), "hybrid-paper".to_string())));
+        assert!(attrs.contains(&("sss.method".to_string(), "hybrid".to_string())));
+        assert!(attrs.contains(&("sss.core_depth".to_string(), "1".to_string())));
         images.push(image);
     }
     assert_eq!(images[0], images[1]);

@@ -13,6 +13,7 @@ use sss_kernel::hybrid::SourcePlacement;
 const MC: Method = Method::MonteCarlo;
 const PAPER: Method = Method::Hybrid(SourcePlacement::Paper);
 const NEAREST: Method = Method::Hybrid(SourcePlacement::Nearest);
+const HYBRID: Method = Method::HYBRID;
 const JENSEN: Method = Method::Jensen(SingleScatter::Connected);
 const AT_ENTRY: Method = Method::Jensen(SingleScatter::AtEntry);
 
@@ -83,6 +84,62 @@ fn e3_shadow_edge() {
     }
 }
 
+/// Bins of `m` against MC: every bin at x ≥ 0.5ℓ (lit) within 2 % or 4 combined standard
+/// errors, every bin at −2ℓ ≤ x < 0.5ℓ (across the edge, the shadow) within 5 % or 4.
+fn within_the_shadow_targets(m: &Profile, mc: &Profile) -> Vec<String> {
+    let mut misses = Vec::new();
+    for i in 0..mc.x.len() {
+        let x = mc.x[i];
+        let tolerance = if x >= 0.5 {
+            0.02
+        } else if x >= -2.0 {
+            0.05
+        } else {
+            continue;
+        };
+        let rel = m.value[i] / mc.value[i] - 1.0;
+        let z = (m.value[i] - mc.value[i]) / m.stderr[i].hypot(mc.stderr[i]);
+        if rel.abs() > tolerance && z.abs() > 4.0 {
+            misses.push(format!("x = {x:.2}: {:+.1} % ({z:+.1} se)", 100.0 * rel));
+        }
+    }
+    misses
+}
+
+#[test]
+fn e3_the_default_hybrid_matches_mc_across_the_shadow_edge() {
+    // Oblique light at η = 1 and η = 1.3, normal light at η = 1: the diffusion exit, the
+    // nearest placement and the 5ℓ' core (method §6.14) against pure MC, bin by bin.
+    for (angle, eta) in [(45.0, 1.0), (45.0, 1.3), (0.0, 1.0)] {
+        let medium = ratio_medium(100.0, 0.0, eta).unwrap();
+        let (w, h) = (96, 48);
+        let scene = shadow_scene(medium, (w, h), settings(32), angle, 5.0).unwrap();
+        let x_of = |j: usize| -2.5 + (j as f64 + 0.5) * 5.0 / f64::from(w);
+        let runs = run_methods(
+            &scene,
+            &[MC, HYBRID],
+            &Pool::new(None).unwrap(),
+            true,
+            16,
+            &x_of,
+        );
+        let (mc, hybrid) = (run(&runs, MC), run(&runs, HYBRID));
+        let misses = within_the_shadow_targets(&hybrid.profile, &mc.profile);
+        let events = |r: &MethodRun| r.film.totals().mean_events();
+        println!("light at {angle}°, η = {eta}: {} bins off target; events per path {:.2} against MC's {:.2}", misses.len(), events(hybrid), events(mc));
+        assert!(
+            misses.is_empty(),
+            "light at {angle}°, η = {eta}: {misses:?}"
+        );
+        assert!(
+            events(hybrid) < events(mc) / 4.0,
+            "{} vs {}",
+            events(hybrid),
+            events(mc)
+        );
+    }
+}
+
 #[test]
 fn e4_wedge() {
     let medium = ratio_medium(100.0, 0.0, 1.0).unwrap();
@@ -91,13 +148,26 @@ fn e4_wedge() {
     let x_of = |j: usize| (j as f64 + 0.5) * t / f64::from(w);
     let runs = run_methods(
         &scene,
-        &[MC, PAPER, NEAREST, JENSEN],
+        &[MC, HYBRID, PAPER, NEAREST, JENSEN],
         &Pool::new(None).unwrap(),
         true,
         16,
         &x_of,
     );
     let mc = &run(&runs, MC).profile;
+    // The default hybrid: every bin to 6ℓ within 5 % or 4 standard errors (its core is
+    // 5ℓ' deep, so where the wedge is thinner the walk stays Monte Carlo).
+    let hybrid = &run(&runs, HYBRID).profile;
+    for i in 0..mc.x.len() {
+        let rel = hybrid.value[i] / mc.value[i] - 1.0;
+        let z = (hybrid.value[i] - mc.value[i]) / hybrid.stderr[i].hypot(mc.stderr[i]);
+        assert!(
+            rel.abs() <= 0.05 || z.abs() <= 4.0,
+            "hybrid at thickness {:.2}: {:+.1} % ({z:+.1} se)",
+            mc.x[i],
+            100.0 * rel
+        );
+    }
     let ratio = |m: Method, bins: std::ops::Range<usize>| {
         let p = &run(&runs, m).profile;
         let n = bins.len() as f64;

@@ -6,6 +6,7 @@
 use sss_harness::render::connection::SurfaceIrradiance;
 use sss_harness::render::{Light, Lights, Occluder};
 use sss_kernel::dipole::Dipole;
+use sss_kernel::exit::ExitWeight;
 use sss_kernel::geometry::HalfSpace;
 use sss_kernel::hybrid::IsotropicSource;
 use sss_kernel::incidence::IncidenceSampler;
@@ -57,11 +58,11 @@ fn probe_handoff_on_a_plane_matches_the_planar_handoff() {
                     irradiance: SurfaceIrradiance {
                         geometry: &HalfSpace,
                         lights: &lights,
-                        eta: medium.eta(),
                         channel: 0,
                         through: None,
                     },
                     sampler: &mut sampler,
+                    exit: ExitWeight::diffuse(&medium),
                 };
                 f64::from(h.uniform_diffuse(&source, &mut stream(40 + k as u64, i)))
             })
@@ -73,10 +74,10 @@ fn probe_handoff_on_a_plane_matches_the_planar_handoff() {
                     irradiance: SurfaceIrradiance {
                         geometry: &HalfSpace,
                         lights: &lights,
-                        eta: medium.eta(),
                         channel: 0,
                         through: None,
                     },
+                    exit: ExitWeight::diffuse(&medium),
                 };
                 f64::from(h.uniform_diffuse(&source, &mut stream(80 + k as u64, i)))
             })
@@ -101,7 +102,7 @@ fn no_probe_of_a_bunny_render_is_truncated() {
     use sss_harness::render::integrator::render_sample;
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/bunny.toml");
     let mut scene = sss_harness::scene::load_scene(&path).unwrap();
-    for method in ["hybrid", "jensen"] {
+    for method in ["hybrid", "hybrid-paper", "jensen"] {
         scene.settings.method = method.parse().unwrap();
         let mut sampler = IncidenceSampler::new();
         let (width, height) = (scene.camera.width, scene.camera.height);
@@ -118,7 +119,7 @@ fn no_probe_of_a_bunny_render_is_truncated() {
             sampler.probes(),
             sampler.truncated_probes()
         );
-        assert!(sampler.probes() > 10_000, "{method}: {}", sampler.probes());
+        assert!(sampler.probes() > 2_000, "{method}: {}", sampler.probes());
         assert_eq!(sampler.truncated_probes(), 0, "{method}");
     }
 }

@@ -356,8 +356,13 @@ fn merge_refuses_mismatched_renders() {
     refused(&pair(&seed), "another run (seed 8, ");
     let method = other("method", base(&d, &["--method", "mc"]));
     refused(&pair(&method), "another run (method \"mc\"");
-    let placement = other("placement", base(&d, &["--placement", "nearest"]));
-    refused(&pair(&placement), "another run (method \"hybrid-nearest\"");
+    let placement = other("placement", base(&d, &["--placement", "paper"]));
+    refused(
+        &pair(&placement),
+        "another run (method \"hybrid-paper-diffusion\"",
+    );
+    let core = other("core", base(&d, &["--core-depth", "3"]));
+    refused(&pair(&core), "another run (core_depth 3.0");
     let spp = other("spp", base(&d, &["--spp", "32"]));
     refused(&pair(&spp), "another run (spp 32");
     let events = other("events", base(&d, &["--max-events", "50"]));
@@ -745,8 +750,9 @@ fn the_render_partial_layout_is_the_documented_one() {
     );
     let run = &h["run"];
     assert_eq!(run["scene"], "tile");
-    assert_eq!(run["method"], "hybrid-paper");
-    assert_eq!(run["placement"], "paper");
+    assert_eq!(run["method"], "hybrid");
+    assert_eq!(run["placement"], "nearest");
+    assert_eq!(run["core_depth"], 5.0);
     assert_eq!(run["spp"], 24);
     assert_eq!(run["pass_spp"], 8);
     assert_eq!(run["resolution"], serde_json::json!([32, 32]));
@@ -754,7 +760,7 @@ fn the_render_partial_layout_is_the_documented_one() {
     assert!(h["command"]
         .as_str()
         .unwrap()
-        .ends_with("--method hybrid --placement paper --spp 24 --seed 7 --max-events 100000"));
+        .ends_with("--method hybrid --spp 24 --seed 7 --max-events 100000"));
     let payload = p.payload();
     assert_eq!(payload.len(), 32 * 32 * 288);
     // Each pixel: 15 i128 sums, then u64 samples (= 16), paths, …

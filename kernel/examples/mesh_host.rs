@@ -26,6 +26,7 @@
 use std::io::Write;
 
 use sss_kernel::dipole::Dipole;
+use sss_kernel::exit::{ExitLobe, ExitWeight};
 use sss_kernel::fresnel::{fresnel_transmittance, refract};
 use sss_kernel::geometry::{HitBuffer, ProbeSurface, Surface, SurfacePoint};
 use sss_kernel::hybrid::SourcePlacement;
@@ -357,22 +358,21 @@ impl Connection for ToLight<'_> {
     }
 }
 
-/// The irradiance crossing into the medium at a surface point: I cos / d² · F_t.
+/// The irradiance at a surface point weighted by the exit weight: I cos / d² · W(cos).
 struct SurfaceLight<'a> {
     mesh: &'a Mesh,
     light: PointLight,
-    eta: f32,
 }
 
 impl Irradiance for SurfaceLight<'_> {
-    fn irradiance(&mut self, point: Vec3, normal: Vec3) -> f32 {
+    fn irradiance(&mut self, point: Vec3, normal: Vec3, exit: &ExitLobe) -> f32 {
         let to = self.light.position - point;
         let d2 = to.length_squared();
         let cos = normal.dot(to) / d2.sqrt();
         if !(cos > 0.0) || self.mesh.occluded(point, normal, self.light.position) {
             return 0.0;
         }
-        self.light.intensity * cos / d2 * fresnel_transmittance(self.eta, cos)
+        self.light.intensity * cos / d2 * exit.weight(to / d2.sqrt())
     }
 }
 
@@ -421,12 +421,9 @@ fn main() -> std::io::Result<()> {
                 let mut handoff = ProbeHandoff {
                     surface: &mesh,
                     dipole: &dipole,
-                    irradiance: SurfaceLight {
-                        mesh: &mesh,
-                        light,
-                        eta: medium.eta(),
-                    },
+                    irradiance: SurfaceLight { mesh: &mesh, light },
                     sampler: &mut sampler,
+                    exit: ExitWeight::diffuse(&medium),
                 };
                 let eye_path = eye_walk(
                     &medium,

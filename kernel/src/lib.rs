@@ -52,6 +52,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod dipole;
+pub mod exit;
 pub mod flight;
 pub mod frame;
 pub mod fresnel;

@@ -6,6 +6,7 @@
 #![allow(clippy::disallowed_methods)] // tests run on std; the libm rule binds the kernel
 
 use sss_kernel::dipole::{Dipole, DipolePair};
+use sss_kernel::exit::{ExitLobe, ExitWeight};
 use sss_kernel::geometry::{
     HalfSpace, HitBuffer, ProbeSurface, Slab, Surface, SurfacePoint, Wedge, MAX_PROBE_HITS,
 };
@@ -356,7 +357,7 @@ fn past_the_capacity_the_density_is_that_of_what_is_sampled() {
 struct Edge;
 
 impl Irradiance for Edge {
-    fn irradiance(&mut self, point: Vec3, _normal: Vec3) -> f32 {
+    fn irradiance(&mut self, point: Vec3, _normal: Vec3, _exit: &ExitLobe) -> f32 {
         if point.x > 0.3 {
             1.0
         } else {
@@ -397,6 +398,7 @@ fn the_probe_handoff_on_a_plane_matches_the_planar_handoff() {
                     dipole: &dipole,
                     irradiance: Edge,
                     sampler: &mut sampler,
+                    exit: ExitWeight::diffuse(&medium),
                 };
                 f64::from(h.uniform_diffuse(&source, &mut stream(40 + k as u64, i)))
             })
@@ -406,6 +408,7 @@ fn the_probe_handoff_on_a_plane_matches_the_planar_handoff() {
                 let mut h = PlanarHandoff {
                     dipole: &dipole,
                     irradiance: Edge,
+                    exit: ExitWeight::diffuse(&medium),
                 };
                 f64::from(h.uniform_diffuse(&source, &mut stream(80 + k as u64, i)))
             })

@@ -3,6 +3,7 @@
 
 #![allow(clippy::disallowed_methods)] // tests run on std; the libm rule binds the kernel
 
+use sss_kernel::exit::{ExitLobe, ExitWeight};
 use sss_kernel::geometry::{HalfSpace, Slab, Surface, Wedge};
 use sss_kernel::hybrid::{IsotropicSource, SourcePlacement};
 use sss_kernel::rng::stream;
@@ -340,7 +341,7 @@ fn hybrid_switches_only_in_the_core_and_hands_over_w_times_reduced_albedo() {
 /// Unit irradiance everywhere on the surface (η = 1, so F_t = 1).
 struct UnitIrradiance;
 impl sss_kernel::walk::Irradiance for UnitIrradiance {
-    fn irradiance(&mut self, _: Vec3, _: Vec3) -> f32 {
+    fn irradiance(&mut self, _: Vec3, _: Vec3, _exit: &ExitLobe) -> f32 {
         1.0
     }
 }
@@ -354,6 +355,7 @@ fn planar_handoff_is_w_iso_times_the_dipole_total_over_pi() {
     let mut handoff = PlanarHandoff {
         dipole: &dipole,
         irradiance: UnitIrradiance,
+        exit: ExitWeight::diffuse(&medium),
     };
     for (k, depth) in [0.5_f32, 1.0, 3.0, 10.0].into_iter().enumerate() {
         let source = IsotropicSource {
@@ -411,6 +413,7 @@ fn hybrid_eye_walk_matches_the_hybrid_photon_walk_by_reciprocity() {
                 let mut handoff = PlanarHandoff {
                     dipole: &dipole,
                     irradiance: UnitIrradiance,
+                    exit: ExitWeight::diffuse(&medium),
                 };
                 eye_walk(
                     &medium,

@@ -13,6 +13,7 @@
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, RngSeed};
 use sss_kernel::dipole::Dipole;
+use sss_kernel::exit::{ExitLobe, ExitWeight};
 use sss_kernel::fresnel::fresnel_dielectric;
 use sss_kernel::geometry::{HalfSpace, Slab, Surface, SurfacePoint, Wedge};
 use sss_kernel::hybrid::{isotropic_weight, SourcePlacement};
@@ -280,7 +281,7 @@ impl Connection for Overhead {
 }
 struct UnitIrradiance;
 impl Irradiance for UnitIrradiance {
-    fn irradiance(&mut self, _: Vec3, _: Vec3) -> f32 {
+    fn irradiance(&mut self, _: Vec3, _: Vec3, _exit: &ExitLobe) -> f32 {
         1.0
     }
 }
@@ -314,7 +315,7 @@ proptest! {
         with_surface(shape, |surface| {
             let start = start(&m, cos_i);
             let dipole = Dipole::new(&m);
-            let mut handoff = PlanarHandoff { dipole: &dipole, irradiance: UnitIrradiance };
+            let mut handoff = PlanarHandoff { dipole: &dipole, irradiance: UnitIrradiance, exit: ExitWeight::diffuse(&m) };
             let eye = eye_walk(
                 &m, surface, &config, &start, &mut Overhead(m.sigma_t()), &mut handoff, &mut (),
                 &mut stream(seed, 0),

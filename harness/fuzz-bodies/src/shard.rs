@@ -155,7 +155,7 @@ fn originals() -> &'static Originals {
         let dir = scratch().join("originals");
         std::fs::create_dir_all(&dir).expect("a scratch directory");
         let pool = Pool::new(Some(1)).expect("a one-thread pool");
-        let methods = [Method::MonteCarlo, Method::HYBRID, Method::Dipole];
+        let methods = [Method::MonteCarlo, Method::HYBRID_PAPER, Method::Dipole];
         let slab_run = |seed: u64| -> Vec<Vec<u8>> {
             let config = SlabConfig {
                 medium: Medium::new(0.05, 0.95, 0.0, 1.3).expect("a medium"),

@@ -67,7 +67,13 @@ pub fn method(name: &str, accepted: &[Method], also: &str) -> PyResult<Method> {
             sss_harness::method::names(accepted)
         )
     };
-    let method: Method = name.parse().map_err(|_| value_error(expected()))?;
+    // `hybrid` is the paper's hybrid where only the photon-tracing methods are accepted.
+    let method: Method = if accepted.contains(&Method::HYBRID) {
+        name.parse()
+    } else {
+        sss_harness::method::parse_for_photons(name)
+    }
+    .map_err(|_| value_error(expected()))?;
     if accepted.contains(&method) {
         Ok(method)
     } else {

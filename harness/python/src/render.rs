@@ -352,8 +352,9 @@ fn load_file(path: &Path) -> PyResult<Scene> {
 /// (str or os.PathLike), TOML text (a str with a newline, or starting with ``[``), or a
 /// dict of the file's tables (``{"camera": {...}, "light": [{...}], ...}``). The options
 /// override the scene's ``[render]`` table as the command line's do: ``method`` (``"mc"``,
-/// ``"hybrid"``, ``"hybrid-paper"``, ``"hybrid-nearest"``, ``"jensen"``,
-/// ``"jensen-at-entry"``), ``placement``, ``spp``, ``seed``, ``max_events``,
+/// ``"hybrid"``, ``"hybrid-paper-diffusion"``, ``"hybrid-paper"``, ``"hybrid-nearest"``,
+/// ``"jensen"``, ``"jensen-at-entry"``), ``placement``, ``core_depth`` (the hybrid's core
+/// depth in transport mean free paths), ``spp``, ``seed``, ``max_events``,
 /// ``shadow_roulette``, ``transport`` (``"exact"`` or ``"straight"``).
 ///
 /// The image is the same bits as the EXR ``sss render`` writes for the same scene,
@@ -368,7 +369,7 @@ fn load_file(path: &Path) -> PyResult<Scene> {
 #[pyfunction]
 #[pyo3(signature = (
     scene, method = None, spp = None, seed = None, threads = None, *, placement = None,
-    max_events = None, shadow_roulette = None, transport = None, time_budget = None,
+    core_depth = None, max_events = None, shadow_roulette = None, transport = None, time_budget = None,
     progress = None
 ))]
 #[allow(clippy::too_many_arguments)]
@@ -380,6 +381,7 @@ pub fn render(
     seed: Option<i128>,
     threads: Option<i128>,
     placement: Option<&str>,
+    core_depth: Option<f64>,
     max_events: Option<i128>,
     shadow_roulette: Option<f64>,
     transport: Option<&str>,
@@ -401,10 +403,16 @@ pub fn render(
     let mut scene = load(scene)?;
     let settings = &mut scene.settings;
     if let Some(method) = method {
-        settings.method = args::method(method, &sss_harness::method::Method::RENDERED, "hybrid, ")?;
+        settings.method = args::method(method, &sss_harness::method::Method::RENDERED, "")?;
     }
     if let Some(p) = placement {
         settings.method = settings.method.with_placement(p);
+    }
+    if let Some(k) = core_depth {
+        settings.core_depth = Some(
+            sss_harness::method::check_core_depth(k)
+                .map_err(|e| value_error(format!("invalid {e}")))?,
+        );
     }
     if let Some(spp) = spp {
         settings.spp = args::positive_u32("spp", spp)?;

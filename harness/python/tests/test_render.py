@@ -28,7 +28,7 @@ def cli_render(sss, tmp_path, scene, *flags):
     return image, attributes, report
 
 
-@pytest.mark.parametrize("method", ["mc", "hybrid-paper", "hybrid-nearest", "jensen", "jensen-at-entry"])
+@pytest.mark.parametrize("method", ["mc", "hybrid", "hybrid-paper", "hybrid-nearest", "jensen", "jensen-at-entry"])
 def test_the_image_is_the_exr_of_the_command_line(sss, tmp_path, method):
     image, attributes, report = cli_render(sss, tmp_path, SHADOW, "--method", method, "--spp", 8, "--seed", 3)
     result = sss_py.render(SHADOW, method=method, spp=8, seed=3)
@@ -48,12 +48,12 @@ def test_the_image_is_the_exr_of_the_command_line(sss, tmp_path, method):
 
 
 def test_every_option_overrides_the_scene_as_on_the_command_line(sss, tmp_path):
-    flags = ["--method", "hybrid", "--placement", "nearest", "--max-events", 40,
+    flags = ["--method", "hybrid", "--placement", "paper", "--core-depth", 3, "--max-events", 40,
              "--shadow-roulette", 0, "--transport", "straight", "--seed", 5, "--spp", 12]
     image, _, _ = cli_render(sss, tmp_path, SHADOW, *flags)
-    result = sss_py.render(str(SHADOW), method="hybrid", placement="nearest", max_events=40,
+    result = sss_py.render(str(SHADOW), method="hybrid", placement="paper", core_depth=3.0, max_events=40,
                            shadow_roulette=0.0, transport="straight", seed=5, spp=12)
-    assert result.method == "hybrid-nearest" and result.spp == 12
+    assert result.method == "hybrid-paper-diffusion" and result.spp == 12
     assert np.array_equal(bits(result.image), bits(image))
 
 

@@ -183,6 +183,7 @@ fn merge_render(
         method: merged.run.method.name().to_string(),
         seed: merged.run.seed,
         spp_requested: merged.run.spp,
+        core_depth: merged.run.core_depth,
     };
     let rendered = Rendered {
         stopped: !film.is_complete(),

@@ -10,6 +10,7 @@
 pub mod bench;
 pub mod events;
 pub mod figures;
+pub mod frontier;
 pub mod merge;
 pub mod render;
 pub mod shadow;

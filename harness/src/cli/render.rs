@@ -46,9 +46,13 @@ pub struct RenderArgs {
     /// The subsurface method (default: the scene's, else hybrid).
     #[arg(long, value_parser = method::parser(&Method::RENDERED))]
     pub method: Option<Method>,
-    /// The hybrid's source placement (default: the method's or the scene's, else paper).
+    /// The hybrid's source placement (default: the method's or the scene's).
     #[arg(long, value_parser = placement_parser())]
     pub placement: Option<Placement>,
+    /// The hybrid's core depth in transport mean free paths ℓ', from 0.1 to 100 (default:
+    /// the scene's, else the method's own: 5 for hybrid, 1 for the paper's).
+    #[arg(long, allow_negative_numbers = true)]
+    pub core_depth: Option<f64>,
     /// Samples per pixel (default: the scene's, else 16).
     #[arg(long, allow_negative_numbers = true)]
     pub spp: Option<u32>,
@@ -256,6 +260,10 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     if let Some(placement) = args.placement {
         scene.settings.method = scene.settings.method.with_placement(placement);
     }
+    if let Some(k) = args.core_depth {
+        scene.settings.core_depth =
+            Some(method::check_core_depth(k).map_err(|e| CliError::Input(format!("invalid {e}")))?);
+    }
     if let Some(spp) = args.spp {
         crate::render::film::check_spp(spp).map_err(CliError::Input)?;
         scene.settings.spp = spp;
@@ -335,6 +343,10 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         method: scene.settings.method.name().to_string(),
         seed: scene.settings.seed,
         spp_requested: scene.settings.spp,
+        core_depth: scene
+            .settings
+            .core_depth
+            .or(scene.settings.method.core_depth()),
     };
     let outputs = RenderOutputs {
         out,
@@ -348,7 +360,7 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
 
 /// What an image's header and report name besides the film: the scene, method, seed and
 /// requested samples per pixel.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct RenderLabels {
     /// The scene's name.
     pub scene: String,
@@ -358,6 +370,8 @@ pub struct RenderLabels {
     pub seed: u64,
     /// Samples per pixel requested.
     pub spp_requested: u32,
+    /// The hybrid's core depth factor (`None` for other methods).
+    pub core_depth: Option<f32>,
 }
 
 /// The output options of `sss render`, validated (and of `sss merge` of its partials).
@@ -393,7 +407,7 @@ pub fn write_outputs(
     let film = &rendered.film;
     let image = RgbImage::new(film.width, film.height, film.image());
     let spp = film.samples_per_pixel();
-    let attrs = vec![
+    let mut attrs = vec![
         ("sss.scene".to_string(), labels.scene.clone()),
         ("sss.method".to_string(), labels.method.clone()),
         ("sss.seed".to_string(), labels.seed.to_string()),
@@ -408,6 +422,9 @@ pub fn write_outputs(
             format!("{:.3}", rendered.seconds),
         ),
     ];
+    if let Some(k) = labels.core_depth {
+        attrs.push(("sss.core_depth".to_string(), k.to_string()));
+    }
     let exposure = outputs
         .exposure
         .unwrap_or_else(|| auto_exposure(reference.unwrap_or(&image)));

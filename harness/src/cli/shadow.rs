@@ -70,6 +70,10 @@ pub struct ExperimentArgs {
     /// Most scattering events per eye path.
     #[arg(long, default_value_t = 100_000, allow_negative_numbers = true)]
     pub max_events: u32,
+    /// The hybrids' core depth in transport mean free paths ℓ' (default: each method's
+    /// own, 5 for hybrid and hybrid-paper-diffusion, 1 for the paper's).
+    #[arg(long, allow_negative_numbers = true)]
+    pub core_depth: Option<f64>,
 }
 
 impl ExperimentArgs {
@@ -100,11 +104,17 @@ impl ExperimentArgs {
         at_least_one("bins", self.bins as u64)?;
         check_threads(self.threads)?;
         check_ratio(self.ratio)?;
+        let core_depth = self
+            .core_depth
+            .map(method::check_core_depth)
+            .transpose()
+            .map_err(|e| CliError::Input(format!("invalid {e}")))?;
         let names = self.methods.as_deref().unwrap_or(default_methods);
         if names.is_empty() {
-            return Err(CliError::Input(
-                "invalid methods = (none): expected at least one of mc, hybrid-paper, hybrid-nearest, jensen".into(),
-            ));
+            return Err(CliError::Input(format!(
+                "invalid methods = (none): expected at least one of {}",
+                method::names(&Method::RENDERED)
+            )));
         }
         if let Some(path) = &self.plot {
             plot::format_of(path)?;
@@ -127,6 +137,7 @@ impl ExperimentArgs {
             spp,
             seed: self.seed,
             max_events: self.max_events,
+            core_depth,
             methods,
             bins: self.bins,
         })

@@ -12,7 +12,7 @@ use sss_kernel::Medium;
 use super::{at_least_one, check_ratio, check_threads, medium, narrow, CliError};
 use crate::experiment::events::ratio_medium;
 use crate::experiment::slab::{self, Rings, SlabConfig, SlabPlan, SlabResult};
-use crate::method::{placement_parser, Method, Placement, UnknownName};
+use crate::method::{parse_for_photons, placement_parser, Method, Placement, UnknownName};
 use crate::output::{plot, write_atomic};
 use crate::parallel::Pool;
 use crate::shard::slab::write_partial;
@@ -35,11 +35,11 @@ impl std::str::FromStr for SlabMethods {
         if s == "all" {
             return Ok(Self(vec![
                 Method::MonteCarlo,
-                Method::HYBRID,
+                Method::HYBRID_PAPER,
                 Method::Dipole,
             ]));
         }
-        let method: Method = s.parse().map_err(|e: UnknownName| e.to_string())?;
+        let method = parse_for_photons(s).map_err(|e: UnknownName| e.to_string())?;
         if slab::accepts(method) {
             Ok(Self(vec![method]))
         } else {
@@ -53,7 +53,8 @@ impl std::str::FromStr for SlabMethods {
 fn slab_methods() -> impl clap::builder::TypedValueParser<Value = SlabMethods> {
     PossibleValuesParser::new([
         PossibleValue::new("mc").help("Pure Monte Carlo"),
-        PossibleValue::new("hybrid").help("The hybrid method (placement from --placement)"),
+        PossibleValue::new("hybrid")
+            .help("The paper's hybrid (placement from --placement; exitance has no exit model)"),
         PossibleValue::new("hybrid-paper").help("The hybrid, the paper's placement"),
         PossibleValue::new("hybrid-nearest").help("The hybrid, the nearest placement"),
         PossibleValue::new("dipole").help("The Jensen dipole (closed form)"),

@@ -166,7 +166,7 @@ pub fn load_average() -> Option<[f64; 3]> {
 }
 
 /// The methods of the walk rows, in order: pure MC and the hybrid (paper placement).
-pub const WALK_METHODS: [Method; 2] = [Method::MonteCarlo, Method::HYBRID];
+pub const WALK_METHODS: [Method; 2] = [Method::MonteCarlo, Method::HYBRID_PAPER];
 
 /// The walk configuration every row uses, as printed.
 #[derive(Clone, Debug, Serialize)]
@@ -536,7 +536,7 @@ fn scaling_group(plan: &BenchPlan, quiet: bool) -> Result<Vec<Scaling>, Experime
 
     let (res, spp) = plan.scaling_render;
     let mut scene = e5_scene("thick", res)?;
-    scene.settings.method = Method::HYBRID;
+    scene.settings.method = Method::HYBRID_PAPER;
     scene.settings.spp = spp;
     let mut images = Vec::new();
     let mut times = [0.0; 2];
@@ -574,7 +574,7 @@ fn e5_group(plan: &BenchPlan, quiet: bool) -> Result<Vec<E5Rate>, ExperimentErro
     for variant in E5_VARIANTS {
         let base = e5_scene(variant, res)?;
         for method in E5_METHODS {
-            note(quiet, &format!("e5 {variant} {}", method.family()));
+            note(quiet, &format!("e5 {variant} {}", method.name()));
             let mut scene = base.clone();
             scene.settings.method = method;
             scene.settings.spp = spp;
@@ -583,7 +583,7 @@ fn e5_group(plan: &BenchPlan, quiet: bool) -> Result<Vec<E5Rate>, ExperimentErro
             let seconds = r.seconds.max(1e-9);
             out.push(E5Rate {
                 variant,
-                method: method.family(),
+                method: method.name(),
                 resolution: res,
                 spp,
                 samples,

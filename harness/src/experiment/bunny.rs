@@ -26,9 +26,10 @@ pub struct BunnyPlan {
 }
 
 /// E5's methods at equal spp, in report order.
-pub const E5_METHODS: [Method; 3] = [
+pub const E5_METHODS: [Method; 4] = [
     Method::MonteCarlo,
     Method::HYBRID,
+    Method::HYBRID_PAPER,
     Method::Jensen(SingleScatter::Connected),
 ];
 
@@ -37,7 +38,7 @@ pub const E5_METHODS: [Method; 3] = [
 pub struct E5Method {
     /// `thick` or `thin`.
     pub variant: String,
-    /// `mc-reference`, `mc`, `hybrid` or `jensen`.
+    /// `mc-reference` or the method's name (`mc`, `hybrid`, `hybrid-paper`, `jensen`).
     pub method: String,
     /// Samples per pixel.
     pub spp: u32,
@@ -160,7 +161,7 @@ fn convergence(
     }
     Convergence {
         variant: String::new(),
-        method: method.family().to_string(),
+        method: method.name().to_string(),
         seconds,
         relative_rmse: errors,
     }
@@ -206,7 +207,7 @@ pub fn run(
             scene.settings.method = method;
             scene.settings.spp = sizes.spp;
             let (image, seconds) = render_scene(&scene, pool);
-            let method = method.family();
+            let method = method.name();
             let name = format!("e5-{variant}-{method}.png");
             write_png(
                 &dir.join(&name),
@@ -222,7 +223,7 @@ pub fn run(
                 image: name,
             });
         }
-        for method in [Method::MonteCarlo, Method::HYBRID] {
+        for method in [Method::MonteCarlo, Method::HYBRID, Method::HYBRID_PAPER] {
             let mut c = convergence(&base, method, sizes.spp, &ref_image, pool);
             c.variant = variant.to_string();
             curves.push(c);

@@ -37,7 +37,7 @@ pub const PAPER_GS: [f64; 3] = [0.0, 0.5, 0.9];
 
 /// The methods E2 measures, in output order: pure Monte Carlo with analog absorption and
 /// the hybrid (paper placement) with implicit absorption.
-pub const METHODS: [Method; 2] = [Method::MonteCarlo, Method::HYBRID];
+pub const METHODS: [Method; 2] = [Method::MonteCarlo, Method::HYBRID_PAPER];
 
 /// E2's walk for `method` (pure MC: analog absorption; the hybrid: implicit absorption,
 /// its own placement), with the given event bound.

@@ -17,6 +17,7 @@ pub mod bench;
 pub mod bunny;
 pub mod chandrasekhar;
 pub mod events;
+pub mod frontier;
 pub mod profiles;
 pub mod report;
 pub mod shadow;

@@ -38,6 +38,8 @@ pub struct ProfilePlan {
     pub seed: u64,
     /// Most scattering events per eye path.
     pub max_events: u32,
+    /// The hybrids' core depth factor in place of each method's own.
+    pub core_depth: Option<f32>,
     /// Methods in order, no repeats (any but the dipole's closed form).
     pub methods: Vec<Method>,
     /// Profile bins.
@@ -53,6 +55,7 @@ impl ProfilePlan {
             spp: self.spp,
             seed: self.seed,
             max_events: self.max_events,
+            core_depth: self.core_depth,
             ..RenderSettings::default()
         }
     }

@@ -10,6 +10,7 @@ use serde::Serialize;
 
 use super::bunny::{self, BunnyPlan, Convergence, E5Method};
 use super::events::{self, ratio_medium, EventsConfig, PAPER_GS, PAPER_RATIOS};
+use super::frontier::{self, FrontierPlan, FrontierPoint};
 use super::profiles::{profiles_csv, write_images, ProfilePlan};
 use super::shadow::{self, ShadowPlan, SHADOW_METHODS};
 use super::slab::{self, Rings, SlabConfig, SlabPlan};
@@ -116,6 +117,7 @@ const MAX_EVENTS: u32 = 100_000;
 
 fn profile_plan(sizes: &Sizes, methods: &[Method]) -> Result<ProfilePlan, ExperimentError> {
     Ok(ProfilePlan {
+        core_depth: None,
         ratio: RATIO,
         g: 0.0,
         eta: 1.0,
@@ -151,7 +153,7 @@ pub fn run(dir: &Path, size: Size, pool: &Pool) -> Result<FiguresRun, Experiment
             rings: Rings { dr: 0.1, bins: 200 },
             max_events: MAX_EVENTS,
         },
-        methods: vec![Method::MonteCarlo, Method::HYBRID, Method::Dipole],
+        methods: vec![Method::MonteCarlo, Method::HYBRID_PAPER, Method::Dipole],
     };
     let results = slab::run(&plan, pool, true)?;
     tables.push(slab::table(&plan, &results));
@@ -231,6 +233,31 @@ pub fn run(dir: &Path, size: Size, pool: &Pool) -> Result<FiguresRun, Experiment
     let (e5, curves) = bunny::run(dir, &bunny_plan, pool)?;
     times.push(("E5", t.elapsed().as_secs_f64()));
 
+    // The hybrid's accuracy/speed frontier.
+    let t = std::time::Instant::now();
+    let frontier_plan = match size {
+        Size::Tiny => FrontierPlan {
+            spp: 2,
+            reference_spp: 8,
+            profile_resolution: (24, 8),
+            bunny_resolution: 16,
+            core_depths: vec![1.0, 5.0],
+        },
+        Size::Quick => FrontierPlan::quick(),
+        Size::Full => FrontierPlan::full(),
+    };
+    let points = frontier::run(&frontier_plan, pool, &|_| {})?;
+    for scene in frontier::SCENES {
+        plot::save(
+            &dir.join(format!("frontier-{scene}.png")),
+            &frontier::figure(&points, scene),
+        )?;
+    }
+    let json = serde_json::to_string_pretty(&points)
+        .map_err(|e| crate::output::OutputError::Write(format!("cannot encode JSON: {e}")))?;
+    write_atomic(&dir.join("frontier.json"), json.as_bytes())?;
+    times.push(("frontier", t.elapsed().as_secs_f64()));
+
     #[derive(Serialize)]
     struct Summary<'a> {
         mode: &'a str,
@@ -252,7 +279,7 @@ pub fn run(dir: &Path, size: Size, pool: &Pool) -> Result<FiguresRun, Experiment
     let report = dir.join("report.md");
     write_atomic(
         &report,
-        markdown(mode, &sizes, &times, &e5, &curves).as_bytes(),
+        markdown(mode, &sizes, &times, &e5, &curves, &points).as_bytes(),
     )?;
     Ok(FiguresRun {
         tables,
@@ -267,6 +294,7 @@ fn markdown(
     times: &[(&str, f64)],
     e5: &[E5Method],
     curves: &[Convergence],
+    frontier_points: &[FrontierPoint],
 ) -> String {
     let mut s = String::new();
     let time = |k: &str| times.iter().find(|t| t.0 == k).map_or(0.0, |t| t.1);
@@ -312,16 +340,19 @@ fn markdown(
     let _ = writeln!(s, "Paper: the hybrid reaches MC's error in much less time in thick media. Each method renders 1-spp passes; the target is the larger of the two final errors (so both reach it); `e5-bunny.json` has the curves.\n");
     let _ = writeln!(
         s,
-        "| variant | target rel. RMSE | MC seconds | hybrid seconds | speedup |"
+        "| variant | method | target rel. RMSE | MC seconds | method seconds | speedup |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---|");
     for variant in ["thick", "thin"] {
         let find = |m: &str| {
             curves
                 .iter()
                 .find(|c| c.variant == variant && c.method == m)
         };
-        if let (Some(mc), Some(hy)) = (find("mc"), find("hybrid")) {
+        for hybrid in ["hybrid", "hybrid-paper"] {
+            let (Some(mc), Some(hy)) = (find("mc"), find(hybrid)) else {
+                continue;
+            };
             let last = |c: &Convergence| c.relative_rmse.last().copied().unwrap_or(f64::NAN);
             let target = last(mc).max(last(hy));
             let (tm, th) = (mc.time_to(target), hy.time_to(target));
@@ -332,12 +363,18 @@ fn markdown(
             let fmt = |t: Option<f64>| t.map_or("n/a".to_string(), |t| format!("{t:.3}"));
             let _ = writeln!(
                 s,
-                "| {variant} | {target:.4} | {} | {} | {speedup} |",
+                "| {variant} | {hybrid} | {target:.4} | {} | {} | {speedup} |",
                 fmt(tm),
                 fmt(th)
             );
         }
     }
+    let _ = writeln!(s, "\n## The hybrid's accuracy/speed frontier\n");
+    let _ = writeln!(s, "Every hand-off model at every core depth k, against a converged MC reference: the bias (the noise removed) and the time to a relative RMSE of 5 % and 1 % with the bias included (method §9.8). `frontier.json` has the points.\n");
+    for scene in frontier::SCENES {
+        let _ = writeln!(s, "![frontier {scene}](frontier-{scene}.png)");
+    }
+    s.push_str(&frontier::markdown(frontier_points));
     let _ = writeln!(
         s,
         "\nTotal: {:.1} s.",

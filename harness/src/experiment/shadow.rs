@@ -131,8 +131,9 @@ impl ShadowReport {
 pub const SHADOW_DEFAULT: (u32, u32, u32) = (128, 64, 32);
 
 /// E3's default methods.
-pub const SHADOW_METHODS: [Method; 5] = [
+pub const SHADOW_METHODS: [Method; 6] = [
     Method::MonteCarlo,
+    Method::HYBRID,
     Method::Hybrid(Placement::Paper),
     Method::Hybrid(Placement::Nearest),
     Method::Jensen(SingleScatter::Connected),

@@ -159,8 +159,9 @@ impl WedgeReport {
 pub const WEDGE_DEFAULT: (u32, u32, u32) = (128, 32, 64);
 
 /// E4's default methods.
-pub const WEDGE_METHODS: [Method; 4] = [
+pub const WEDGE_METHODS: [Method; 5] = [
     Method::MonteCarlo,
+    Method::HYBRID,
     Method::Hybrid(Placement::Paper),
     Method::Hybrid(Placement::Nearest),
     Method::Jensen(SingleScatter::Connected),

@@ -3,6 +3,7 @@
 //! [`Connection`] for next-event estimation inside the medium, and its [`Irradiance`] at
 //! surface points for the dipole's E(x_i).
 
+use sss_kernel::exit::ExitLobe;
 use sss_kernel::rng::unit_f32;
 use sss_kernel::walk::{Connection, Irradiance, LightSample};
 use sss_kernel::{Medium, Rng, Vec3};
@@ -63,8 +64,6 @@ pub struct SurfaceIrradiance<'a, G: ?Sized> {
     pub geometry: &'a G,
     /// The lights and occluders.
     pub lights: &'a Lights,
-    /// η of this channel's medium.
-    pub eta: f32,
     /// The RGB channel.
     pub channel: usize,
     /// As in [`Lights::transmission`].
@@ -72,10 +71,10 @@ pub struct SurfaceIrradiance<'a, G: ?Sized> {
 }
 
 impl<G: Geometry + ?Sized> Irradiance for SurfaceIrradiance<'_, G> {
-    fn irradiance(&mut self, point: Vec3, normal: Vec3) -> f32 {
+    fn irradiance(&mut self, point: Vec3, normal: Vec3, exit: &ExitLobe) -> f32 {
         self.lights.irradiance(
             self.geometry,
-            self.eta,
+            exit,
             point,
             normal,
             self.channel,

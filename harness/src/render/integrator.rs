@@ -102,7 +102,7 @@ pub fn render_sample<G: Geometry + ?Sized>(
         };
         out.paths += 1;
         let (directional, diffuse) = match scene.settings.method {
-            Method::MonteCarlo | Method::Hybrid(_) => walk(
+            Method::MonteCarlo | Method::Hybrid(_) | Method::HybridDiffusionExit(_) => walk(
                 scene, geometry, medium, c, &start, sampler, &mut rng, &mut out,
             ),
             Method::Jensen(single) => jensen(
@@ -171,11 +171,27 @@ fn walk<G: Geometry + ?Sized>(
         irradiance: SurfaceIrradiance {
             geometry,
             lights: &scene.lights,
-            eta: medium.eta(),
             channel,
             through: scene.through_medium(channel),
         },
         sampler,
+        exit: *scene
+            .material
+            .exit(scene.settings.method.exit().unwrap_or_default(), channel),
+    };
+    // The hybrid's core depth: the settings' override, else the method's own; validated
+    // where it was given (the medium's own if it cannot apply).
+    let core_depth = scene
+        .settings
+        .core_depth
+        .or(scene.settings.method.core_depth());
+    let cored;
+    let medium = match core_depth {
+        Some(k) if k != medium.core_depth_factor() => {
+            cored = medium.with_core_depth_factor(k).unwrap_or(*medium);
+            &cored
+        }
+        _ => medium,
     };
     // With exact transport at η = 1 a path that leaves the medium goes on in a straight
     // line and may enter it again (module docs); the event bound covers all its parts.
@@ -289,7 +305,10 @@ fn jensen<G: Geometry + ?Sized>(
     if let Some(x_i) = sampler.sample(geometry, start.entry.point, start.entry.normal, pair, rng) {
         let flux = scene.lights.irradiance(
             geometry,
-            medium.eta(),
+            &scene
+                .material
+                .exit(sss_kernel::exit::ExitModel::Diffuse, channel)
+                .plane_lobe(x_i.point.normal),
             x_i.point.point,
             x_i.point.normal,
             channel,

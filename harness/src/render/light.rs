@@ -49,6 +49,7 @@
 //! medium the two agree (a ray that leaves it never meets it again).
 //!
 
+use sss_kernel::exit::ExitLobe;
 use sss_kernel::fresnel::{fresnel_reflectance, fresnel_transmittance, reflect, refract};
 use sss_kernel::geometry::SurfacePoint;
 use sss_kernel::rng::unit_f32;
@@ -357,13 +358,14 @@ impl Lights {
             && !geometry.occluded(x, normal, toward.target)
     }
 
-    /// E(x)·F_t(η, ω_i) summed over the lights at the surface point `x` (outward unit
-    /// `normal`): the flux per unit area crossing into the medium there, in `channel`;
-    /// `through` as in [`Lights::transmission`].
+    /// E(x)·W(ω_i) summed over the lights at the surface point `x` (outward unit
+    /// `normal`), with W the exit weight `exit` (method §6.14; F_t(η, ω_i) for the diffuse
+    /// exit, and then the flux per unit area crossing into the medium there), in
+    /// `channel`; `through` as in [`Lights::transmission`].
     pub fn irradiance<G: Geometry + ?Sized>(
         &self,
         geometry: &G,
-        eta: f32,
+        exit: &ExitLobe,
         x: Vec3,
         normal: Vec3,
         channel: usize,
@@ -379,7 +381,7 @@ impl Lights {
                 continue;
             }
             let cos = normal.dot(toward.direction);
-            total += reaching * light.emission(x, channel) * cos * fresnel_transmittance(eta, cos);
+            total += reaching * light.emission(x, channel) * cos * exit.weight(toward.direction);
         }
         total
     }
@@ -531,8 +533,24 @@ mod tests {
                 inward: Vec3::NEG_X,
             }],
         };
-        let lit = lights.irradiance(&HalfSpace, 1.0, Vec3::new(0.1, 3.0, 0.0), Vec3::Z, 0, None);
-        let dark = lights.irradiance(&HalfSpace, 1.0, Vec3::new(-0.1, 3.0, 0.0), Vec3::Z, 0, None);
+        let exit = sss_kernel::exit::ExitWeight::diffuse(&Medium::new(0.1, 1.0, 0.0, 1.0).unwrap())
+            .plane_lobe(Vec3::Z);
+        let lit = lights.irradiance(
+            &HalfSpace,
+            &exit,
+            Vec3::new(0.1, 3.0, 0.0),
+            Vec3::Z,
+            0,
+            None,
+        );
+        let dark = lights.irradiance(
+            &HalfSpace,
+            &exit,
+            Vec3::new(-0.1, 3.0, 0.0),
+            Vec3::Z,
+            0,
+            None,
+        );
         assert!((lit - 1.0).abs() < 2e-3, "{lit}");
         assert_eq!(dark, 0.0);
     }

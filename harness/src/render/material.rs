@@ -14,6 +14,7 @@
 //! isotropic scattering).
 
 use sss_kernel::dipole::Dipole;
+use sss_kernel::exit::{ExitModel, ExitWeight};
 use sss_kernel::Medium;
 
 use super::light::Gloss;
@@ -119,6 +120,8 @@ pub struct Material {
     pub media: [Medium; 3],
     /// Their dipoles.
     pub dipoles: [Dipole; 3],
+    /// Their exit weights (method §6.14), the diffuse exit's and the diffusion exit's.
+    pub exits: [[ExitWeight; 3]; 2],
     /// The first-surface Phong gloss.
     pub gloss: Gloss,
     /// Whether all three channels are the same medium (grey): then one eye path serves
@@ -134,6 +137,8 @@ impl Material {
         Self {
             media,
             dipoles: media.map(|m| Dipole::new(&m)),
+            exits: [ExitModel::Diffuse, ExitModel::Diffusion]
+                .map(|model| media.map(|m| ExitWeight::new(model, &m))),
             gloss,
             grey,
         }
@@ -143,6 +148,16 @@ impl Material {
     #[must_use]
     pub fn grey(medium: Medium, gloss: Gloss) -> Self {
         Self::new([medium; 3], gloss)
+    }
+
+    /// The exit weight of `model` in `channel`'s medium.
+    #[must_use]
+    pub fn exit(&self, model: ExitModel, channel: usize) -> &ExitWeight {
+        let row = match model {
+            ExitModel::Diffuse => 0,
+            ExitModel::Diffusion => 1,
+        };
+        &self.exits[row][channel.min(2)]
     }
 
     /// The channels whose eye paths are traced: `[0]` for grey, else `[0, 1, 2]`.

@@ -1,7 +1,7 @@
 //! What a render needs, apart from the loop that renders it ([`super::passes`]): the
 //! [`Scene`] and its [`RenderSettings`].
 
-use crate::method::{Method, Placement};
+use crate::method::Method;
 
 use super::camera::Camera;
 use super::geometry::SceneSurface;
@@ -26,6 +26,9 @@ pub struct RenderSettings {
     /// Light and paths that meet the medium again ([`super::light`]'s "Light through the
     /// medium"; [`Scene::through_medium`], [`Scene::follows_reentry`]).
     pub transport: Transport,
+    /// The hybrid's core depth factor k (the core is k·ℓ' deep, method §6.2) in place of
+    /// the method's own ([`Method::core_depth`]); `None` keeps the method's.
+    pub core_depth: Option<f32>,
 }
 
 /// How light and eye paths that leave the medium and meet it again are treated.
@@ -77,12 +80,13 @@ impl<'de> serde::Deserialize<'de> for Transport {
 impl Default for RenderSettings {
     fn default() -> Self {
         Self {
-            method: Method::Hybrid(Placement::Paper),
+            method: Method::HYBRID,
             spp: 16,
             seed: 1,
             max_events: 100_000,
             shadow_roulette: ShadowRoulette::default(),
             transport: Transport::Exact,
+            core_depth: None,
         }
     }
 }

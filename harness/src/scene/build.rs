@@ -494,6 +494,11 @@ fn settings(name: &str, r: &RenderFile) -> Result<RenderSettings, String> {
         Some(floor) => shadow_roulette(floor).map_err(|e| bad(name, e))?,
     };
     let transport = r.transport.unwrap_or(d.transport);
+    let core_depth = r
+        .core_depth
+        .map(crate::method::check_core_depth)
+        .transpose()
+        .map_err(|e| bad(name, format!("invalid render {e}")))?;
     Ok(RenderSettings {
         method,
         spp,
@@ -501,5 +506,6 @@ fn settings(name: &str, r: &RenderFile) -> Result<RenderSettings, String> {
         max_events,
         shadow_roulette,
         transport,
+        core_depth,
     })
 }

@@ -160,4 +160,5 @@ pub(super) struct RenderFile {
     pub(super) max_events: Option<u32>,
     pub(super) shadow_roulette: Option<f64>,
     pub(super) transport: Option<Transport>,
+    pub(super) core_depth: Option<f64>,
 }

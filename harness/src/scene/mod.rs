@@ -46,9 +46,11 @@
 //! exponent = 80
 //!
 //! [render]
-//! method = "hybrid"           # mc | hybrid | hybrid-paper | hybrid-nearest | jensen |
-//!                             #   jensen-at-entry (crate::method)
+//! method = "hybrid"           # mc | hybrid | hybrid-paper-diffusion | hybrid-paper |
+//!                             #   hybrid-nearest | jensen | jensen-at-entry (crate::method)
 //! placement = "paper"         # or "nearest": replaces a hybrid method's placement
+//! core_depth = 5.0            # the hybrid's core depth in ℓ' (default the method's own:
+//!                             #   5 for hybrid, 1 for the paper's)
 //! spp = 16
 //! seed = 1
 //! max_events = 100000

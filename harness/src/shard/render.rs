@@ -73,7 +73,7 @@ pub const PIXEL_BYTES: usize = 15 * 16 + 6 * 8;
 pub const UNITS: &str = "samples per pixel";
 
 /// The `run` object of a render partial: what the merged image and its header depend on.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RenderRun {
     /// The scene's name (its file's stem; the EXR's `sss.scene`).
     pub scene: String,
@@ -97,6 +97,9 @@ pub struct RenderRun {
     pub max_events: u32,
     /// Width and height in pixels.
     pub resolution: [u32; 2],
+    /// The hybrid's core depth factor k (`null` for other methods).
+    #[serde(default)]
+    pub core_depth: Option<f32>,
 }
 
 /// FNV-1a-64 over formatted text and bytes, without building the string.
@@ -186,6 +189,7 @@ pub fn run_of(scene: &Scene, scene_path: &Path) -> Result<RenderRun, String> {
         pass_spp: PASS_SPP,
         max_events: s.max_events,
         resolution: [scene.camera.width, scene.camera.height],
+        core_depth: s.core_depth.or(s.method.core_depth()),
     })
 }
 
@@ -194,14 +198,11 @@ pub fn run_of(scene: &Scene, scene_path: &Path) -> Result<RenderRun, String> {
 #[must_use]
 pub fn canonical_command(scene: &Scene, scene_path: &Path) -> String {
     let s = &scene.settings;
-    let (method, placement) = match s.method {
-        Method::Hybrid(p) => ("hybrid", Some(p.name())),
-        other => (other.name(), None),
-    };
-    let mut c = format!("sss render {} --method {method}", scene_path.display());
-    if let Some(p) = placement {
-        let _ = write!(c, " --placement {p}");
-    }
+    let mut c = format!(
+        "sss render {} --method {}",
+        scene_path.display(),
+        s.method.name()
+    );
     let _ = write!(
         c,
         " --spp {} --seed {} --max-events {}",
@@ -209,6 +210,9 @@ pub fn canonical_command(scene: &Scene, scene_path: &Path) -> String {
     );
     if s.transport != crate::render::Transport::default() {
         let _ = write!(c, " --transport {}", s.transport.name());
+    }
+    if let Some(k) = s.core_depth {
+        let _ = write!(c, " --core-depth {k}");
     }
     if s.shadow_roulette != crate::render::ShadowRoulette::default() {
         let _ = write!(c, " --shadow-roulette {}", s.shadow_roulette.floor);

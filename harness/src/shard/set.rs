@@ -95,8 +95,11 @@ fn first_difference(
                     .chain(b.keys().filter(|k| !a.contains_key(*k)))
                     .filter(|k| a.get(*k) != b.get(*k))
             };
+            // The method first (what else differs follows from it), then anything but a
+            // hash.
             differ()
-                .find(|k| !k.ends_with("_hash"))
+                .find(|k| *k == "method")
+                .or_else(|| differ().find(|k| !k.ends_with("_hash")))
                 .or_else(|| differ().next())
                 .map(|k| (k.clone(), text(a.get(k)), text(b.get(k))))
         }

@@ -6,6 +6,7 @@ use core::ffi::c_void;
 
 use rand_core::Rng;
 use sss_kernel::dipole::Dipole;
+use sss_kernel::exit::{ExitLobe, ExitWeight};
 use sss_kernel::hybrid::{IsotropicSource, SourcePlacement};
 use sss_kernel::incidence::IncidenceSampler;
 use sss_kernel::walk::{
@@ -208,7 +209,7 @@ struct CIrradiance<'a> {
 }
 
 impl Irradiance for CIrradiance<'_> {
-    fn irradiance(&mut self, point: Vec3, normal: Vec3) -> f32 {
+    fn irradiance(&mut self, point: Vec3, normal: Vec3, _exit: &ExitLobe) -> f32 {
         // SAFETY: `irradiance` is a function of this signature (`sss_eye_walk`'s contract).
         let e = unsafe { (self.irradiance)(self.user, point.into(), normal.into()) };
         if e.is_finite() && e >= 0.0 {
@@ -358,12 +359,14 @@ pub unsafe extern "C" fn sss_eye_walk(
                         dipole: &dipole,
                         irradiance,
                         sampler,
+                        exit: ExitWeight::diffuse(&medium),
                     }))
                 })
             } else {
                 walk(&mut CHandoff::Planar(PlanarHandoff {
                     dipole: &dipole,
                     irradiance,
+                    exit: ExitWeight::diffuse(&medium),
                 }))
             }
         }

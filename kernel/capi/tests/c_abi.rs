@@ -12,6 +12,7 @@ use std::collections::HashMap;
 use std::sync::OnceLock;
 
 use sss_kernel::dipole::{Dipole, DipolePair, DipoleTerm, RadiusSample};
+use sss_kernel::exit::{ExitLobe, ExitWeight};
 use sss_kernel::flight::transmittance;
 use sss_kernel::frame::unit_or_z;
 use sss_kernel::fresnel::fresnel_transmittance;
@@ -362,7 +363,7 @@ impl Connection for Light<'_> {
 }
 
 impl Irradiance for Light<'_> {
-    fn irradiance(&mut self, p: Vec3, n: Vec3) -> f32 {
+    fn irradiance(&mut self, p: Vec3, n: Vec3, _exit: &ExitLobe) -> f32 {
         let e = if n.z > 0.0 { self.entering * n.z } else { 0.0 };
         self.log
             .borrow_mut()
@@ -492,6 +493,7 @@ fn run_walk<S: ProbeSurface>(
             dipole: &dipole,
             irradiance: light,
             sampler: &mut sampler,
+            exit: ExitWeight::diffuse(m),
         };
         eye_walk(
             m, surface, config, start, &mut light, &mut probe, &mut tally, &mut rng,
@@ -500,6 +502,7 @@ fn run_walk<S: ProbeSurface>(
         let mut handoff = PlanarHandoff {
             dipole: &dipole,
             irradiance: light,
+            exit: ExitWeight::diffuse(m),
         };
         eye_walk(
             m,

@@ -7,6 +7,7 @@ use rand_core::Rng;
 
 use super::{path, PathStart, Tally, WalkConfig, WalkSummary};
 use crate::dipole::Dipole;
+use crate::exit::{ExitLobe, ExitWeight};
 use crate::frame::Frame;
 use crate::geometry::{ProbeSurface, Surface};
 use crate::hybrid::IsotropicSource;
@@ -43,23 +44,28 @@ pub trait Handoff {
 
 /// The irradiance from the lights at a surface point, as the dipole needs it.
 pub trait Irradiance {
-    /// E(x_i)·F_t(η, ω_i) at `point` with outward `normal`: the flux per unit area that
-    /// crosses the surface into the medium there.
-    fn irradiance(&mut self, point: Vec3, normal: Vec3) -> f32;
+    /// `Σ_l E_l(x_i)·W(ω_l)` at `point` with outward `normal`: each light's irradiance
+    /// E_l (its cos θ included) times the hand-off's exit weight `exit.weight(ω_l)`
+    /// toward that light (method §6.14). With the diffuse exit W is F_t(η, μ), and this is
+    /// E(x_i)·F_t(η, ω_i), the flux per unit area that crosses into the medium there.
+    fn irradiance(&mut self, point: Vec3, normal: Vec3, exit: &ExitLobe) -> f32;
 }
 
 /// The kernel's hand-off for a planar surface (the half-space): x_i sampled exactly from
 /// the source's corrected dipole on the plane through its centre (method §7 on a plane).
 ///
 /// With r sampled from the radial profile of R_da and φ uniform, the area pdf of x_i is
-/// R_da(r)/R_da,total, so `L_ud = w_iso · R_da(r) · E F_t / (π · pdf) = w_iso · R_da,total ·
-/// E(x_i) F_t / π` exactly. Draws three ξ: the dipole term, the radius, φ.
+/// R_da(r)/R_da,total, so `L_ud = w_iso · R_da(r) · E W / (π · pdf) = w_iso · R_da,total ·
+/// E(x_i) W / π` exactly (W the exit weight, F_t for the diffuse exit). Draws three ξ: the
+/// dipole term, the radius, φ.
 #[derive(Clone, Copy, Debug)]
 pub struct PlanarHandoff<'a, E> {
     /// The medium's dipole (for the corrected pair of each source).
     pub dipole: &'a Dipole,
     /// The lights, as irradiance at a surface point.
     pub irradiance: E,
+    /// The exit weight the irradiance is weighted by (method §6.14).
+    pub exit: ExitWeight,
 }
 
 impl<E: Irradiance> Handoff for PlanarHandoff<'_, E> {
@@ -71,7 +77,10 @@ impl<E: Irradiance> Handoff for PlanarHandoff<'_, E> {
         let frame = Frame::from_normal(source.normal);
         let x_i =
             source.centre + frame.to_world(Vec3::new(radius * cos_phi, radius * sin_phi, 0.0));
-        let flux = self.irradiance.irradiance(x_i, source.normal);
+        let lobe = self
+            .exit
+            .lobe(&pair, source.centre, source.normal, x_i, source.normal);
+        let flux = self.irradiance.irradiance(x_i, source.normal, &lobe);
         (f64::from(source.weight) * pair.total() * f64::from(flux) / core::f64::consts::PI) as f32
     }
 }
@@ -80,9 +89,10 @@ impl<E: Irradiance> Handoff for PlanarHandoff<'_, E> {
 /// surface around the source's centre c by the incidence sampler of method §7, from the
 /// source's corrected-dipole profile R_da(·; z_ra), and
 ///
-/// `L_ud = w_iso · R_da(‖x_i − c‖; z_ra) · E(x_i) F_t(η, ω_i) / (π · pdf(x_i))`
+/// `L_ud = w_iso · R_da(‖x_i − c‖; z_ra) · E(x_i) W(ω_i) / (π · pdf(x_i))`
 ///
-/// with E F_t from [`Irradiance`] at x_i and its outward normal, pdf the MIS density per
+/// with E W from [`Irradiance`] at x_i and its outward normal (W the exit weight of
+/// method §6.14, F_t(η, ω_i) for the diffuse exit), pdf the MIS density per
 /// unit area ([`IncidenceSampler::sample`]). Returns 0 when no point is found or the
 /// irradiance is not > 0. Draws the sampler's five ξ on every call. The host supplies the
 /// probe query ([`ProbeSurface`]) and the irradiance; on a plane through c it has the
@@ -97,6 +107,8 @@ pub struct ProbeHandoff<'a, S: ?Sized, E> {
     pub irradiance: E,
     /// The sampler and its buffers (one per thread; its counters keep counting).
     pub sampler: &'a mut IncidenceSampler,
+    /// The exit weight the irradiance is weighted by (method §6.14).
+    pub exit: ExitWeight,
 }
 
 impl<S: ProbeSurface + ?Sized, E: Irradiance> Handoff for ProbeHandoff<'_, S, E> {
@@ -108,9 +120,16 @@ impl<S: ProbeSurface + ?Sized, E: Irradiance> Handoff for ProbeHandoff<'_, S, E>
         else {
             return 0.0;
         };
+        let lobe = self.exit.lobe(
+            &pair,
+            source.centre,
+            source.normal,
+            x_i.point.point,
+            x_i.point.normal,
+        );
         let flux = self
             .irradiance
-            .irradiance(x_i.point.point, x_i.point.normal);
+            .irradiance(x_i.point.point, x_i.point.normal, &lobe);
         if !(flux > 0.0) {
             return 0.0;
         }

@@ -9,6 +9,7 @@
 //! source, all summed in f64 in photon order) is hashed too.
 
 use sss_kernel::dipole::{Dipole, DipoleTerm};
+use sss_kernel::exit::{ExitLobe, ExitWeight};
 use sss_kernel::flight::transmittance;
 use sss_kernel::frame::unit_or_z;
 use sss_kernel::fresnel::fresnel_transmittance;
@@ -356,7 +357,7 @@ impl Connection for VerticalLight {
 }
 
 impl Irradiance for VerticalLight {
-    fn irradiance(&mut self, _point: Vec3, normal: Vec3) -> f32 {
+    fn irradiance(&mut self, _point: Vec3, normal: Vec3, _exit: &ExitLobe) -> f32 {
         // The light's cosine on a face with outward `normal` (0 on faces turned away).
         let cos = normal.z;
         if cos > 0.0 {
@@ -387,6 +388,7 @@ fn eye_case<S: Surface>(
     let mut handoff = PlanarHandoff {
         dipole: &dipole,
         irradiance: light,
+        exit: ExitWeight::diffuse(medium),
     };
     let mut radial = Radial::default();
     let mut radiance = 0.0_f64;

@@ -3,6 +3,7 @@
 
 use arbitrary::{Arbitrary, Result, Unstructured};
 use sss_kernel::dipole::Dipole;
+use sss_kernel::exit::{ExitLobe, ExitWeight};
 use sss_kernel::frame::Frame;
 use sss_kernel::geometry::{HalfSpace, Plane, Slab, Surface, SurfacePoint, Wedge};
 use sss_kernel::hybrid::{IsotropicSource, SourcePlacement};
@@ -362,7 +363,7 @@ impl Connection for FuzzLight {
 
 struct UnitIrradiance;
 impl Irradiance for UnitIrradiance {
-    fn irradiance(&mut self, _: Vec3, _: Vec3) -> f32 {
+    fn irradiance(&mut self, _: Vec3, _: Vec3, _exit: &ExitLobe) -> f32 {
         1.0
     }
 }
@@ -386,6 +387,7 @@ pub fn eye_walk_target(data: &[u8]) {
     let mut handoff = PlanarHandoff {
         dipole: &dipole,
         irradiance: UnitIrradiance,
+        exit: ExitWeight::diffuse(&medium),
     };
     let mut rng = stream(input.seed.0, input.seed.1);
     let eye = eye_walk(

@@ -18,7 +18,9 @@ _Path = Union[str, "os.PathLike[str]"]
 _Progress = Callable[[int, int], object]
 
 SlabMethod = Literal["mc", "hybrid", "hybrid-paper", "hybrid-nearest", "dipole"]
-RenderMethod = Literal["mc", "hybrid", "hybrid-paper", "hybrid-nearest", "jensen", "jensen-at-entry"]
+RenderMethod = Literal[
+    "mc", "hybrid", "hybrid-paper-diffusion", "hybrid-paper", "hybrid-nearest", "jensen", "jensen-at-entry"
+]
 Placement = Literal["paper", "nearest"]
 
 __version__: str
@@ -322,6 +324,7 @@ def render(
     threads: Optional[int] = None,
     *,
     placement: Optional[Placement] = None,
+    core_depth: Optional[float] = None,
     max_events: Optional[int] = None,
     shadow_roulette: Optional[float] = None,
     transport: Optional[Literal["exact", "straight"]] = None,

@@ -135,7 +135,7 @@ pub fn csv(results: &[SlabResult]) -> String {
 fn method_color(method: Method) -> RGBColor {
     match method {
         Method::MonteCarlo => RGBColor(0, 0, 0),
-        Method::Hybrid(_) => RGBColor(214, 39, 40),
+        Method::Hybrid(_) | Method::HybridDiffusionExit(_) => RGBColor(214, 39, 40),
         Method::Jensen(_) | Method::Dipole => RGBColor(31, 119, 180),
     }
 }
