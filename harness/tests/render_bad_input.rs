@@ -136,6 +136,22 @@ fn invalid_experiment_options_are_one_line_errors() {
     assert_one_line_error(&["wedge", "--max-thickness", "0"], "max-thickness");
     assert_one_line_error(&["wedge", "--ratio", "nan"], "ratio");
     assert_one_line_error(&["wedge", "--plot", "w.jpg"], "plot");
+    assert_one_line_error(&["shadow", "--core-depth", "0"], "core_depth = 0");
+    assert_one_line_error(&["wedge", "--core-depth", "nan"], "core_depth = NaN");
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/shadow.toml");
+    assert_one_line_error(
+        &["render", scene, "--core-depth", "0.01", "--out", "x.png"],
+        "core_depth = 0.01",
+    );
+    assert_one_line_error(&["frontier", "--out", "x", "--spp", "0"], "spp");
+    assert_one_line_error(
+        &["frontier", "--out", "x", "--reference-spp", "1"],
+        "reference-spp = 1",
+    );
+    assert_one_line_error(
+        &["frontier", "--out", "x", "--core-depths", "1,500"],
+        "core_depth = 500",
+    );
 }
 
 /// The surface the walk sees is the transformed mesh: a scale or translation that

@@ -301,8 +301,9 @@ fn color(method: &str) -> RGBColor {
     }
 }
 
-/// The frontier plot of one scene: |bias| (%) against seconds per sample per pixel, one
-/// line per model through its core depths, and pure MC as a point.
+/// The frontier plot of one scene: the RMS bias (%) against the mean scattering events
+/// per eye path (the cost, free of the machine's timing noise; the table has the
+/// seconds), one line per model through its core depths, and pure MC as a point.
 #[must_use]
 pub fn figure(points: &[FrontierPoint], scene: &str) -> Figure {
     let mut series = Vec::new();
@@ -321,7 +322,7 @@ pub fn figure(points: &[FrontierPoint], scene: &str) -> Figure {
             // |bias| floored at 0.01 % so that the log axis keeps a bias-free point.
             points: pts
                 .iter()
-                .map(|p| (p.seconds_per_spp, (100.0 * p.bias).max(0.01)))
+                .map(|p| (p.events, (100.0 * p.bias).max(0.01)))
                 .collect(),
             color: color(method),
             mark: if method == "mc" {
@@ -333,7 +334,7 @@ pub fn figure(points: &[FrontierPoint], scene: &str) -> Figure {
     }
     Figure {
         title: format!("accuracy/speed frontier: {scene}"),
-        x_label: "seconds per sample per pixel".to_string(),
+        x_label: "scattering events per eye path".to_string(),
         y_label: "relative RMS bias (%)".to_string(),
         x_log: true,
         y_log: true,

@@ -130,6 +130,20 @@ impl DistanceGrid {
         }
     }
 
+    /// Whether the grid proves that the closed ball of radius `r` around `p` meets the
+    /// surface: d(p) ≤ d(g) + ‖p − g‖ (the distance is 1-Lipschitz) for the nearest node
+    /// g, so the ball reaches the surface if r exceeds that bound grown by the margins,
+    /// r > (d(g) + ‖p − g‖)(1 + SAFETY) + slack. `false` outside the grid or for a
+    /// non-finite `p` (no information).
+    #[must_use]
+    #[inline]
+    pub fn falls_short(&self, p: Vec3, r: f32) -> bool {
+        match self.nearest(p) {
+            Some((d, g2)) => r > (d + g2.sqrt()) * (1.0 + SAFETY) + self.slack,
+            None => false,
+        }
+    }
+
     /// The node spacing.
     #[must_use]
     pub fn spacing(&self) -> f32 {
@@ -179,5 +193,32 @@ mod tests {
         assert_eq!(grid.lower_bound(b.max + b.extent() * 3.0), 0.0);
         assert_eq!(grid.lower_bound(Vec3::NAN), 0.0);
         assert!(!grid.exceeds(Vec3::NAN, 0.0));
+    }
+
+    /// A ball the grid says falls short of a free one does reach the surface, and the
+    /// test says so for most balls a little wider than the exact distance.
+    #[test]
+    fn a_ball_wider_than_the_upper_bound_reaches_the_surface() {
+        let mesh = builtin::bunny();
+        let bvh = Bvh::new(&mesh);
+        let grid = DistanceGrid::new(&bvh, 4096).unwrap();
+        let b = bvh.bounds();
+        let mut rng = stream(4, 0);
+        let mut proven = 0;
+        for _ in 0..20_000 {
+            let t = Vec3::new(unit_f32(&mut rng), unit_f32(&mut rng), unit_f32(&mut rng));
+            let p = b.min - b.extent() * 0.1 + b.extent() * 1.2 * t;
+            let exact = bvh.closest_point(p).unwrap().distance;
+            for r in [0.5 * exact, exact, 2.0 * exact + grid.spacing()] {
+                if grid.falls_short(p, r) {
+                    assert!(r >= exact, "{p}: r = {r} < distance {exact}");
+                    proven += 1;
+                }
+            }
+            assert!(!grid.falls_short(p, 0.5 * exact), "{p}");
+        }
+        assert!(proven > 10_000, "{proven}");
+        assert!(!grid.falls_short(Vec3::NAN, 1e30));
+        assert!(!grid.falls_short(b.max + b.extent() * 3.0, 1e30));
     }
 }

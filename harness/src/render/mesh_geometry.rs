@@ -126,6 +126,15 @@ impl Surface for MeshGeometry {
         }
         match &self.vertices {
             Some(v) => v.ball_is_free(point, radius),
+            // A ball wider than the grid's bound on the distance reaches the surface: the
+            // BVH would say so too (a core deeper than the part is thick, every event).
+            None if self
+                .grid
+                .as_ref()
+                .is_some_and(|g| g.falls_short(point, radius)) =>
+            {
+                false
+            }
             None => self.surface.ball_is_free(point, radius),
         }
     }

@@ -186,6 +186,14 @@ spp = 4
         let s = parse_scene("t.toml", GOOD).unwrap();
         assert_eq!((s.camera.width, s.camera.height), (8, 4));
         assert_eq!(s.settings.method, crate::method::Method::MonteCarlo);
+        assert_eq!(s.settings.core_depth, None);
+        let deep = parse_scene(
+            "t.toml",
+            &GOOD.replace("method = \"mc\"", "method = \"hybrid\"\ncore_depth = 3"),
+        )
+        .unwrap();
+        assert_eq!(deep.settings.core_depth, Some(3.0));
+        assert_eq!(deep.settings.method, crate::method::Method::HYBRID);
         assert!(s.material.grey);
         assert_eq!(s.lights.occluders.len(), 1);
     }
@@ -222,6 +230,10 @@ spp = 4
                 "jelly",
             ),
             (GOOD.replace("method = \"mc\"", "method = \"pt\""), "pt"),
+            (
+                GOOD.replace("method = \"mc\"", "method = \"mc\"\ncore_depth = -1"),
+                "invalid render core_depth = -1",
+            ),
             ("[camera".to_string(), "line 1"),
         ];
         for (text, needle) in cases {
