@@ -2,10 +2,16 @@
 
 import json
 import os
+import signal
 import subprocess
 from pathlib import Path
 
 import pytest
+
+# A shell that starts the tests in the background (as CI does, beside another step) starts
+# Python with SIGINT ignored, and then `_thread.interrupt_main()` does nothing: the Ctrl-C
+# tests would wait for a run that never stops. Give SIGINT Python's own handler back.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 
 REPO = Path(__file__).resolve().parents[3]
 SCENES = REPO / "harness" / "scenes"
