@@ -9,7 +9,7 @@
 use glam::Vec3;
 
 use crate::dipole::DipolePair;
-use crate::fresnel::{fresnel_dielectric, unit_cosine};
+use crate::fresnel::{fresnel_dielectric, simpson, unit_cosine};
 use crate::medium::Medium;
 
 /// Which angular distribution the hand-off's light has where it crosses the surface.
@@ -252,36 +252,25 @@ impl ExitLobe {
 
 /// (C₁, C₂) of [`ExitWeight`] for relative index `eta`, in f64.
 fn moments(eta: f64) -> (f64, f64) {
-    let simpson = |f: &dyn Fn(f64) -> (f64, f64)| {
-        let h = 1.0 / f64::from(MOMENT_PANELS);
-        let (a0, b0) = f(0.0);
-        let (a1, b1) = f(1.0);
-        let (mut a, mut b) = (a0 + a1, b0 + b1);
-        for i in 1..MOMENT_PANELS {
-            let weight = if i % 2 == 1 { 4.0 } else { 2.0 };
-            let (fa, fb) = f(h * f64::from(i));
-            a += weight * fa;
-            b += weight * fb;
-        }
-        (a * h / 3.0, b * h / 3.0)
-    };
     let transmittance = |mu: f64| {
         let terms = fresnel_dielectric(eta as f32, mu as f32);
         (f64::from(1.0 - terms.reflectance), f64::from(terms.cos_t))
     };
+    let integral = |f: &dyn Fn(f64) -> f64| simpson(f, 0.0, 1.0, MOMENT_PANELS);
     let (first, second) = if eta >= 1.0 {
-        simpson(&|mu: f64| {
+        let first = integral(&|mu: f64| transmittance(mu).0 * mu);
+        let second = integral(&|mu: f64| {
             let (t, u) = transmittance(mu);
-            (t * mu, t * u * mu)
-        })
+            t * u * mu
+        });
+        (first, second)
     } else {
         // μ² = 1 − η²(1 − u²), μ dμ = η² u du: every inside direction crosses.
         let eta2 = eta * eta;
-        simpson(&|u: f64| {
-            let mu = libm::sqrt((1.0 - eta2 * (1.0 - u * u)).clamp(0.0, 1.0));
-            let (t, _) = transmittance(mu);
-            (t * eta2 * u, t * eta2 * u * u)
-        })
+        let outside = |u: f64| libm::sqrt((1.0 - eta2 * (1.0 - u * u)).clamp(0.0, 1.0));
+        let first = integral(&|u: f64| transmittance(outside(u)).0 * eta2 * u);
+        let second = integral(&|u: f64| transmittance(outside(u)).0 * eta2 * u * u);
+        (first, second)
     };
     (2.0 * first, 6.0 * second)
 }

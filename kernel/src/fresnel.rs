@@ -185,6 +185,18 @@ fn fresnel_f64(eta: f64, cos_i: f64) -> (f64, f64) {
     (if reflectance < 1.0 { reflectance } else { 1.0 }, cos_t)
 }
 
+/// The composite Simpson rule of `f` over [lo, hi] on `panels` panels (even), in f64:
+/// the kernel's one quadrature, for its hemispherical Fresnel integrals.
+pub(crate) fn simpson(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64, panels: u32) -> f64 {
+    let h = (hi - lo) / f64::from(panels);
+    let mut sum = f(lo) + f(hi);
+    for i in 1..panels {
+        let weight = if i % 2 == 1 { 4.0 } else { 2.0 };
+        sum += weight * f(lo + h * f64::from(i));
+    }
+    sum * h / 3.0
+}
+
 /// Panels of the composite Simpson rule in [`diffuse_reflectance_exact`] (even).
 const EXACT_F_DR_PANELS: u32 = 512;
 
@@ -209,15 +221,7 @@ pub fn diffuse_reflectance_exact(eta: f32) -> f32 {
     } else {
         0.0
     };
-    let simpson = |f: &dyn Fn(f64) -> f64, lo: f64, hi: f64| {
-        let h = (hi - lo) / f64::from(EXACT_F_DR_PANELS);
-        let mut sum = f(lo) + f(hi);
-        for i in 1..EXACT_F_DR_PANELS {
-            let weight = if i % 2 == 1 { 4.0 } else { 2.0 };
-            sum += weight * f(lo + h * f64::from(i));
-        }
-        sum * h / 3.0
-    };
+    let simpson = |f: &dyn Fn(f64) -> f64, lo: f64, hi: f64| simpson(f, lo, hi, EXACT_F_DR_PANELS);
     let transmitted = if eta > 1.0 {
         // In u = cos θ_t outside, u in [0, 1]: μ² = 1 − (1 − u²)/η², μ dμ = u du / η²,
         // smooth across the critical angle (u = 0).
