@@ -6,7 +6,8 @@
 //!     valgrind --tool=callgrind --toggle-collect='*bvh_profile*run_*' \
 //!         target/release/examples/bvh_profile short [out/meshes/bunny.obj] [queries] [passes]
 //!
-//! Kinds: `closest`, `any`, `camera`, `short`, `ball`, `point`, `build`, `all` (the
+//! Kinds: `closest`, `any`, `camera`, `short`, `ball`, `point`, `build`, `memory` (the
+//! BVH's bytes per triangle), `all` (the
 //! default; prints a checksum per kind). The ray sets are drawn as in `benches/bvh.rs`.
 //! For wall-clock rates as `harness/scripts/bvh-vs-embree.py` measures Embree (65,536
 //! queries, best of 7 passes):
@@ -148,8 +149,23 @@ fn main() {
     }
     let surface = MeshSurface::new(&mesh);
     let bvh = surface.bvh();
-    let s = QuerySets::new(bvh, n);
     let all = kind == "all";
+    if all || kind == "memory" {
+        let memory = bvh.memory();
+        let triangles = bvh.triangle_count().max(1) as f64;
+        println!(
+            "memory   {} triangles: rays and balls {:.1} B/triangle, closest point {:.1}, total {:.1} ({:.1} MB)",
+            bvh.triangle_count(),
+            memory.ray_and_ball as f64 / triangles,
+            memory.closest_point as f64 / triangles,
+            memory.total() as f64 / triangles,
+            memory.total() as f64 / 1e6
+        );
+        if kind == "memory" {
+            return;
+        }
+    }
+    let s = QuerySets::new(bvh, n);
     let report = |name: &str, count: usize, f: &dyn Fn() -> u64| {
         if all || kind == name {
             // Best of `reps` passes, as harness/scripts/bvh-vs-embree.py times Embree.

@@ -16,6 +16,10 @@ uniform in the bounding box, uniform directions), coherent camera rays (pinhole 
 diagonals on +z, 26° field of view, scanline order), and short rays from interior points with
 exponential lengths of mean diagonal/100. The rays are drawn with numpy, not with our RNG, so
 the sets differ but their distributions do not.
+
+Memory: the growth of the process's resident set (VmRSS) while the mesh's buffers are
+handed to Embree and while the first query commits the scene (the BVH), per triangle; ours
+is `bvh_profile memory`, the BVH's own heap bytes.
 """
 import sys
 import time
@@ -46,6 +50,14 @@ def unit_dirs(rng, n):
     return np.stack([s * np.cos(phi), s * np.sin(phi), z], 1).astype(np.float32)
 
 
+def rss_bytes():
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) * 1024
+    return 0
+
+
 def rate(fn, reps=7):
     best = float("inf")
     for _ in range(reps):
@@ -57,12 +69,16 @@ def rate(fn, reps=7):
 
 def main(path):
     verts, faces = load_obj(path)
+    corners = verts[faces]
+    rss0 = rss_bytes()
     t = time.perf_counter()
     scene = rtcs.EmbreeScene()
-    TriangleMesh(scene, verts[faces])
+    TriangleMesh(scene, corners)
+    rss1 = rss_bytes()
     # The build is lazy: the first query commits the scene.
     scene.run(np.zeros((1, 3), np.float32), np.ones((1, 3), np.float32))
     build = time.perf_counter() - t
+    rss2 = rss_bytes()
     lo, hi = verts.min(0), verts.max(0)
     diag = float(np.linalg.norm(hi - lo))
     rng = np.random.default_rng(2005)
@@ -95,6 +111,8 @@ def main(path):
     cd = (cd / np.linalg.norm(cd, axis=1)[:, None]).astype(np.float32)
     ce = np.tile(eye.astype(np.float32), (len(cd), 1))
     print(f"{path}: {len(faces)} triangles, build {build * 1e3:.1f} ms (lazy, with one ray)")
+    print(f"memory: geometry buffers {(rss1 - rss0) / len(faces):.1f} B/triangle, "
+          f"BVH (commit) {(rss2 - rss1) / len(faces):.1f} B/triangle (resident-set growth)")
     print(f"closest-hit incoherent  {rate(lambda: scene.run(o, d)):7.2f} M rays/s")
     print(f"any-hit incoherent      {rate(lambda: scene.run(o, d, query='OCCLUDED')):7.2f} M rays/s")
     print(f"closest-hit camera      {rate(lambda: scene.run(ce, cd)):7.2f} M rays/s")

@@ -717,3 +717,38 @@ fn closest_hit_far_along_an_axis_aligned_ray() {
     assert_eq!(hit.map(|h| h.t), reference.map(|h| h.t));
     assert!(bvh.any_hit(o, Vec3::X, 0.0, f32::INFINITY, Facing::Both));
 }
+
+#[test]
+fn memory_counts_every_triangle_in_both_structures() {
+    // Each structure holds every triangle's corners at least once: 36 bytes in the
+    // closest-point arrays, and in the ray packets 9 + 3 floats (corners and normal) a
+    // lane, 48 bytes, plus a mesh index. The total grows in step with the mesh.
+    let mut previous = None;
+    for level in 1..4 {
+        let mesh = icosphere(level, 1.0, Vec3::ZERO);
+        let bvh = Bvh::new(&mesh);
+        let triangles = bvh.triangle_count();
+        let memory = bvh.memory();
+        assert!(
+            memory.closest_point >= triangles * (36 + 12 + 4),
+            "level {level}: {memory:?} for {triangles} triangles"
+        );
+        assert!(
+            memory.ray_and_ball >= triangles * (48 + 4),
+            "level {level}: {memory:?} for {triangles} triangles"
+        );
+        let per_triangle = memory.total() as f64 / triangles as f64;
+        assert!(
+            per_triangle < 400.0,
+            "level {level}: {per_triangle} B/triangle"
+        );
+        if let Some(p) = previous {
+            let ratio = per_triangle / p;
+            assert!(
+                (0.7..1.4).contains(&ratio),
+                "level {level}: {per_triangle} against {p}"
+            );
+        }
+        previous = Some(per_triangle);
+    }
+}

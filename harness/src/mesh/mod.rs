@@ -29,7 +29,7 @@ use std::path::Path;
 
 use sss_kernel::Vec3;
 
-pub use bvh::{Bvh, ClosestPoint, Facing, Hit, MeshSurface};
+pub use bvh::{Bvh, BvhMemory, ClosestPoint, Facing, Hit, MeshSurface};
 pub use distance_grid::DistanceGrid;
 pub use kdtree::{KdSurface, VertexKdTree};
 pub use validate::Validation;

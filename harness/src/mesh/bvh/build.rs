@@ -57,6 +57,13 @@ impl Bvh {
         let (leaves, leaf_ids, at) = leaves(&mut ray_nodes, &tris, &normals, &builder.indices);
         let mut nodes = collapse(&builder.pairs);
         relink(&mut nodes, &at);
+        // The trees and packets grow by pushes: give back what the growth over-reserved.
+        let (mut leaves, mut leaf_ids) = (leaves, leaf_ids);
+        for v in [&mut nodes, &mut ray_nodes] {
+            v.shrink_to_fit();
+        }
+        leaves.shrink_to_fit();
+        leaf_ids.shrink_to_fit();
         Self {
             nodes,
             ray_nodes,

@@ -222,4 +222,38 @@ impl Bvh {
     pub fn depth(&self) -> usize {
         self.depth
     }
+
+    /// The heap bytes the BVH holds, by the queries that read them.
+    #[must_use]
+    pub fn memory(&self) -> BvhMemory {
+        fn bytes<T>(v: &Vec<T>) -> usize {
+            v.capacity() * std::mem::size_of::<T>()
+        }
+        BvhMemory {
+            ray_and_ball: bytes(&self.ray_nodes) + bytes(&self.leaves) + bytes(&self.leaf_ids),
+            closest_point: bytes(&self.nodes)
+                + bytes(&self.tris)
+                + bytes(&self.normals)
+                + bytes(&self.ids),
+        }
+    }
+}
+
+/// The heap bytes of a [`Bvh`], split by the queries that read them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BvhMemory {
+    /// The collapsed 4-wide tree of the ray and ball queries, its leaf packets (corners
+    /// and normals in SoA order) and their mesh indices.
+    pub ray_and_ball: usize,
+    /// The closest-point query's 4-wide tree and the triangles, normals and mesh indices
+    /// in leaf order.
+    pub closest_point: usize,
+}
+
+impl BvhMemory {
+    /// All of it.
+    #[must_use]
+    pub fn total(&self) -> usize {
+        self.ray_and_ball + self.closest_point
+    }
 }
