@@ -346,50 +346,6 @@ fn closest_point_is_exact() {
     }
 }
 
-#[test]
-fn closest_point_within_an_upper_bound_is_the_same_answer() {
-    // Bounds at and above the true distance (down to the f32 distance itself, which may
-    // round below the exact one), bounds below it, and no bound: the answer is always
-    // the unbounded query's, bit for bit.
-    for (name, mesh) in meshes() {
-        let bvh = Bvh::new(&mesh);
-        let b = bvh.bounds();
-        let (lo, hi) = (b.min - b.extent() * 0.3, b.max + b.extent() * 0.3);
-        let mut rng = stream(5, 0);
-        for i in 0..300 {
-            let p = point_in(&mut rng, lo, hi);
-            let want = bvh.closest_point(p).unwrap();
-            for factor in [
-                1.0,
-                1.0 + 1e-6,
-                1.001,
-                1.5,
-                10.0,
-                1e30,
-                0.999,
-                0.5,
-                0.0,
-                -1.0,
-            ] {
-                let limit = want.distance * factor;
-                assert_eq!(
-                    bvh.closest_point_within(p, limit),
-                    Some(want),
-                    "{name} point {i}, limit {limit} (×{factor})"
-                );
-            }
-            for limit in [f32::INFINITY, f32::NAN, f32::MAX] {
-                assert_eq!(
-                    bvh.closest_point_within(p, limit),
-                    Some(want),
-                    "{name} {i} {limit}"
-                );
-            }
-        }
-        assert_eq!(bvh.closest_point_within(Vec3::NAN, 1.0), None);
-    }
-}
-
 /// Exits from inside a closed sphere mesh, in every direction, never escape: 100k random
 /// rays from random interior points, plus rays aimed exactly at every vertex and edge
 /// midpoint, through the `Surface` implementation.

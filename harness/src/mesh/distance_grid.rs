@@ -64,26 +64,14 @@ impl DistanceGrid {
         let dims = [count(extent.x), count(extent.y), count(extent.z)];
         let slice = dims[0] * dims[1];
         let mut distance = vec![0.0_f32; slice * dims[2]];
-        // Along a row the distance changes by at most the spacing (it is 1-Lipschitz), so
-        // the previous node's distance plus h (grown by the margins) bounds the next one's
-        // search from the start: the same distances, found sooner.
         distance
             .par_chunks_mut(slice)
             .enumerate()
             .for_each(|(k, plane)| {
-                let mut previous = f32::INFINITY;
                 for (index, d) in plane.iter_mut().enumerate() {
                     let (i, j) = (index % dims[0], index / dims[0]);
                     let g = origin + Vec3::new(i as f32, j as f32, k as f32) * h;
-                    let limit = if i == 0 {
-                        f32::INFINITY
-                    } else {
-                        (previous + h) * (1.0 + SAFETY)
-                    };
-                    *d = bvh
-                        .closest_point_within(g, limit)
-                        .map_or(0.0, |c| c.distance);
-                    previous = *d;
+                    *d = bvh.closest_point(g).map_or(0.0, |c| c.distance);
                 }
             });
         Some(Self {
@@ -154,17 +142,6 @@ impl DistanceGrid {
             Some((d, g2)) => r > (d + g2.sqrt()) * (1.0 + SAFETY) + self.slack,
             None => false,
         }
-    }
-
-    /// An upper bound on the distance from `p` to the surface, d(g) + ‖p − g‖ for the
-    /// nearest node g (the distance is 1-Lipschitz) grown by the margins; +∞ outside the
-    /// grid or for a non-finite `p` (no information).
-    #[must_use]
-    #[inline]
-    pub fn upper_bound(&self, p: Vec3) -> f32 {
-        self.nearest(p).map_or(f32::INFINITY, |(d, g2)| {
-            (d + g2.sqrt()) * (1.0 + SAFETY) + self.slack
-        })
     }
 
     /// The node spacing.

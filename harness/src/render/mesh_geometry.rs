@@ -142,13 +142,7 @@ impl Surface for MeshGeometry {
     fn closest_point(&self, point: Vec3) -> SurfacePoint {
         match self.vertices.as_ref().and_then(|v| v.nearest(point)) {
             Some(nearest) => nearest,
-            // The grid's upper bound gives the search a head start (the same answer).
-            None => match &self.grid {
-                Some(grid) => self
-                    .surface
-                    .closest_point_within(point, grid.upper_bound(point)),
-                None => self.surface.closest_point(point),
-            },
+            None => self.surface.closest_point(point),
         }
     }
 }

@@ -25,10 +25,6 @@ pub(super) fn distance4(n: &Node4, p: &[f32x4; 3], bound: f32) -> (f32x4, u32) {
 /// Slack of the closest-point pruning bound over the best squared distance found.
 const PRUNE_SLACK: f32 = 1.0 + 1e-5;
 
-/// Slack of a given upper bound's square in [`Bvh::closest_point_within`]: ten times the
-/// search's own, for the rounding of the bound's square in f32.
-const LIMIT_SLACK: f32 = 1.0 + 1e-4;
-
 pub(super) fn distance_squared64(a: Vec3, b: Vec3) -> f64 {
     let d = [
         f64::from(a.x) - f64::from(b.x),
@@ -43,40 +39,6 @@ impl Bvh {
     /// for an empty BVH or a non-finite point.
     #[must_use]
     pub fn closest_point(&self, point: Vec3) -> Option<ClosestPoint> {
-        self.closest_point_search(point, f32::INFINITY)
-            .map(|(found, _)| found)
-    }
-
-    /// [`Bvh::closest_point`] given an upper bound `limit` on the distance from `point` to
-    /// the surface (a distance grid's, or a neighbour's distance plus the step between
-    /// them): the search prunes every box and triangle beyond `limit` from the start
-    /// instead of from its first candidate. The answer is the same, bit for bit, whenever
-    /// `limit` ≥ the true distance: the pruned boxes hold no point at the least distance,
-    /// and the others are visited in the same order. A `limit` below the true distance,
-    /// NaN or ≤ 0 only loses the head start: the answer is kept only if it lies within
-    /// `limit` (exactly, in f64), else the search runs again as `closest_point`.
-    #[must_use]
-    pub fn closest_point_within(&self, point: Vec3, limit: f32) -> Option<ClosestPoint> {
-        if limit > 0.0 {
-            // The pruning bound is a squared distance, loosened like the search's own.
-            let bound = limit * limit * LIMIT_SLACK;
-            if let Some((found, best64)) = self.closest_point_search(point, bound) {
-                // Every box and triangle the bound pruned lies beyond limit²·(1 + 10⁻⁴)
-                // in f32, hence beyond best64 in exact arithmetic when best64 ≤ limit²:
-                // none holds a point as near as the answer, and the answer is the
-                // unbounded search's.
-                if best64 <= f64::from(limit) * f64::from(limit) {
-                    return Some(found);
-                }
-            }
-        }
-        self.closest_point(point)
-    }
-
-    /// The search of [`Bvh::closest_point`] with the pruning bound (a squared distance)
-    /// starting at `initial_bound` (+∞: none): the point and its squared distance in f64;
-    /// `None` also when nothing lies within the bound.
-    fn closest_point_search(&self, point: Vec3, initial_bound: f32) -> Option<(ClosestPoint, f64)> {
         if self.tris.is_empty() || !point.is_finite() {
             return None;
         }
@@ -88,7 +50,7 @@ impl Bvh {
         // squared distance is beyond f32's range, where the f32 box distances are +∞ too
         // and prune nothing (a finite bound would prune every box).
         let mut best64 = f64::INFINITY;
-        let mut bound = initial_bound;
+        let mut bound = f32::INFINITY;
         let mut best: Option<(u32, Vec3)> = None;
         let mut stack: [Entry; STACK] = [(0.0, 0); STACK];
         let mut sp = 1;
@@ -135,9 +97,7 @@ impl Bvh {
             let n = &self.nodes[(link >> LINK_BITS) as usize];
             let (d2, mask) = distance4(n, &p4, bound);
             if sp + 4 > STACK {
-                return self
-                    .closest_point_brute_force(point)
-                    .map(|c| (c, distance_squared64(c.point, point)));
+                return self.closest_point_brute_force(point);
             }
             let d2 = d2.to_array();
             let mut order = [0; 4];
@@ -149,12 +109,11 @@ impl Bvh {
         }
         let (k, q) = best?;
         let (packet, lane) = (k as usize >> 2, k as usize & 3);
-        let found = ClosestPoint {
+        Some(ClosestPoint {
             point: q,
             normal: self.leaves[packet].normal(lane),
             distance: best64.sqrt() as f32,
             triangle: self.leaf_ids[packet][lane],
-        };
-        Some((found, best64))
+        })
     }
 }

@@ -70,24 +70,12 @@ impl Surface for MeshSurface {
     }
 
     fn closest_point(&self, point: Vec3) -> SurfacePoint {
-        surface_point(self.bvh.closest_point(point))
+        self.bvh
+            .closest_point(point)
+            .map_or(NOWHERE, |c| SurfacePoint {
+                point: c.point,
+                normal: c.normal,
+                distance: c.distance,
+            })
     }
-}
-
-impl MeshSurface {
-    /// The closest point, as [`Surface::closest_point`], given an upper bound `limit` on
-    /// its distance ([`Bvh::closest_point_within`](super::Bvh::closest_point_within): the
-    /// same answer, sooner).
-    #[must_use]
-    pub fn closest_point_within(&self, point: Vec3, limit: f32) -> SurfacePoint {
-        surface_point(self.bvh.closest_point_within(point, limit))
-    }
-}
-
-fn surface_point(found: Option<super::ClosestPoint>) -> SurfacePoint {
-    found.map_or(NOWHERE, |c| SurfacePoint {
-        point: c.point,
-        normal: c.normal,
-        distance: c.distance,
-    })
 }
