@@ -70,10 +70,18 @@ pub fn stream_index(sample: u32, pixels: u64, pixel: u64) -> u64 {
 /// `v` in fixed point (units of 2⁻⁶⁴, toward zero, saturating); NaN and ±∞ give 0.
 #[must_use]
 pub fn to_fixed(v: f64) -> i128 {
-    if v.is_finite() {
-        (v * FIXED_SCALE) as i128
+    /// 2⁶³: below it in magnitude the conversion fits an i64.
+    const I64_RANGE: f64 = 9_223_372_036_854_775_808.0;
+    if !v.is_finite() {
+        return 0;
+    }
+    let x = v * FIXED_SCALE;
+    if x.abs() < I64_RANGE {
+        // The same truncation toward zero as the i128 conversion, in one instruction on
+        // x86_64 and aarch64 (the i128 one is a library call; a film adds 15 a sample).
+        (x as i64).into()
     } else {
-        0
+        x as i128
     }
 }
 
@@ -378,6 +386,53 @@ pub enum Component {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fixed_point_conversion_is_the_i128_truncation() {
+        // The i64 path and the i128 conversion agree on every value near the switch
+        // between them (2⁶³ / 2⁶⁴ = 0.5), at the ends of f64 and on a spread of
+        // magnitudes and signs; and the fixed point saturates at i128's range.
+        let reference = |v: f64| {
+            if v.is_finite() {
+                (v * FIXED_SCALE) as i128
+            } else {
+                0
+            }
+        };
+        let mut values = vec![
+            0.0,
+            -0.0,
+            1e-300,
+            f64::MIN_POSITIVE,
+            1.0,
+            1e30,
+            1e300,
+            f64::MAX,
+        ];
+        let half = 0.5_f64;
+        let mut up = half;
+        let mut down = half;
+        for _ in 0..64 {
+            values.extend([up, down]);
+            up = f64::from_bits(up.to_bits() + 1);
+            down = f64::from_bits(down.to_bits() - 1);
+        }
+        let mut x = 1e-25_f64;
+        while x < 1e40 {
+            values.push(x);
+            x *= 1.37;
+        }
+        for v in values {
+            for v in [v, -v] {
+                assert_eq!(to_fixed(v), reference(v), "{v:e}");
+            }
+        }
+        assert_eq!(to_fixed(f64::NAN), 0);
+        assert_eq!(to_fixed(f64::INFINITY), 0);
+        assert_eq!(to_fixed(1e300), i128::MAX);
+        assert_eq!(to_fixed(-1e300), i128::MIN);
+        assert_eq!(to_fixed(0.5), 1_i128 << 63);
+    }
 
     #[test]
     fn passes_cover_the_samples() {
