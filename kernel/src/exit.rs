@@ -256,21 +256,29 @@ fn moments(eta: f64) -> (f64, f64) {
         let terms = fresnel_dielectric(eta as f32, mu as f32);
         (f64::from(1.0 - terms.reflectance), f64::from(terms.cos_t))
     };
-    let integral = |f: &dyn Fn(f64) -> f64| simpson(f, 0.0, 1.0, MOMENT_PANELS);
-    let (first, second) = if eta >= 1.0 {
-        let first = integral(&|mu: f64| transmittance(mu).0 * mu);
-        let second = integral(&|mu: f64| {
-            let (t, u) = transmittance(mu);
-            t * u * mu
-        });
-        (first, second)
+    let [first, second] = if eta >= 1.0 {
+        simpson(
+            &|mu: f64| {
+                let (t, u) = transmittance(mu);
+                [t * mu, t * u * mu]
+            },
+            0.0,
+            1.0,
+            MOMENT_PANELS,
+        )
     } else {
         // μ² = 1 − η²(1 − u²), μ dμ = η² u du: every inside direction crosses.
         let eta2 = eta * eta;
-        let outside = |u: f64| libm::sqrt((1.0 - eta2 * (1.0 - u * u)).clamp(0.0, 1.0));
-        let first = integral(&|u: f64| transmittance(outside(u)).0 * eta2 * u);
-        let second = integral(&|u: f64| transmittance(outside(u)).0 * eta2 * u * u);
-        (first, second)
+        simpson(
+            &|u: f64| {
+                let mu = libm::sqrt((1.0 - eta2 * (1.0 - u * u)).clamp(0.0, 1.0));
+                let (t, _) = transmittance(mu);
+                [t * eta2 * u, t * eta2 * u * u]
+            },
+            0.0,
+            1.0,
+            MOMENT_PANELS,
+        )
     };
     (2.0 * first, 6.0 * second)
 }

@@ -186,15 +186,26 @@ fn fresnel_f64(eta: f64, cos_i: f64) -> (f64, f64) {
 }
 
 /// The composite Simpson rule of `f` over [lo, hi] on `panels` panels (even), in f64:
-/// the kernel's one quadrature, for its hemispherical Fresnel integrals.
-pub(crate) fn simpson(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64, panels: u32) -> f64 {
+/// the kernel's one quadrature, for its hemispherical Fresnel integrals. `f` returns `N`
+/// integrands at once, so that integrals of one abscissa share its Fresnel evaluation;
+/// each component is summed exactly as a scalar rule would sum it.
+pub(crate) fn simpson<const N: usize>(
+    f: &dyn Fn(f64) -> [f64; N],
+    lo: f64,
+    hi: f64,
+    panels: u32,
+) -> [f64; N] {
     let h = (hi - lo) / f64::from(panels);
-    let mut sum = f(lo) + f(hi);
+    let (first, last) = (f(lo), f(hi));
+    let mut sum: [f64; N] = core::array::from_fn(|k| first[k] + last[k]);
     for i in 1..panels {
         let weight = if i % 2 == 1 { 4.0 } else { 2.0 };
-        sum += weight * f(lo + h * f64::from(i));
+        let value = f(lo + h * f64::from(i));
+        for (s, v) in sum.iter_mut().zip(value) {
+            *s += weight * v;
+        }
     }
-    sum * h / 3.0
+    sum.map(|s| s * h / 3.0)
 }
 
 /// Panels of the composite Simpson rule in [`diffuse_reflectance_exact`] (even).
@@ -221,7 +232,10 @@ pub fn diffuse_reflectance_exact(eta: f32) -> f32 {
     } else {
         0.0
     };
-    let simpson = |f: &dyn Fn(f64) -> f64, lo: f64, hi: f64| simpson(f, lo, hi, EXACT_F_DR_PANELS);
+    let simpson = |f: &dyn Fn(f64) -> f64, lo: f64, hi: f64| {
+        let [integral] = simpson(&|x| [f(x)], lo, hi, EXACT_F_DR_PANELS);
+        integral
+    };
     let transmitted = if eta > 1.0 {
         // In u = cos θ_t outside, u in [0, 1]: μ² = 1 − (1 − u²)/η², μ dμ = u du / η²,
         // smooth across the critical angle (u = 0).

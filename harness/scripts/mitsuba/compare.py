@@ -44,6 +44,14 @@ def load_exrs(pattern):
     return files, np.stack([np.array(mi.Bitmap(f), dtype=np.float64)[..., 0] for f in files])
 
 
+def lit_pixels(ma, mb):
+    """The combined mean c of two renderers' mean images, the lit mask (c at least 1 % of
+    the 99th percentile of c over the pixels where c > 0) and that percentile."""
+    c = 0.5 * (ma + mb)
+    p99 = np.percentile(c[c > 0], 99)
+    return c, c >= 0.01 * p99, p99
+
+
 def gauss_tail(t):
     return math.erfc(t / math.sqrt(2.0))
 
@@ -95,9 +103,7 @@ def main():
 
     ma, mb = a.mean(0), b.mean(0)
     va, vb = a.var(0, ddof=1), b.var(0, ddof=1)
-    c = 0.5 * (ma + mb)
-    p99 = np.percentile(c[c > 0], 99)
-    lit = c >= 0.01 * p99
+    c, lit, p99 = lit_pixels(ma, mb)
     nlit = int(lit.sum())
 
     # (a) mean lit value

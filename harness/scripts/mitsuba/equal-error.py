@@ -36,24 +36,15 @@ Usage: equal-error.py TAG [--methods hybrid,hybrid-paper] [--dir out/mitsuba]
 """
 
 import argparse
-import glob
 import json
 import math
 import os
-import re
 
 import numpy as np
 
+from compare import lit_pixels, load_exrs
+
 TARGETS = (0.05, 0.02, 0.01)
-
-
-def load_exrs(pattern):
-    import mitsuba as mi
-    mi.set_variant("scalar_rgb")
-    files = sorted(glob.glob(pattern), key=lambda f: int(re.search(r"-s(\d+)\.exr$", f).group(1)))
-    if len(files) < 2:
-        raise SystemExit(f"equal-error.py: need at least 2 runs matching {pattern}, found {len(files)}")
-    return np.stack([np.array(mi.Bitmap(f), dtype=np.float64)[..., 0] for f in files])
 
 
 def load_runs(path):
@@ -63,7 +54,10 @@ def load_runs(path):
 
 def renderer(d, tag, name, label):
     runs = load_runs(os.path.join(d, f"{tag}-{name}-runs.jsonl"))
-    x = load_exrs(os.path.join(d, f"{tag}-{name}-s*.exr"))
+    pattern = os.path.join(d, f"{tag}-{name}-s*.exr")
+    _, x = load_exrs(pattern)
+    if len(x) < 2:
+        raise SystemExit(f"equal-error.py: need at least 2 runs matching {pattern}, found {len(x)}")
     if len(runs) != len(x):
         raise SystemExit(f"equal-error.py: {tag}-{name}: {len(x)} images but {len(runs)} run records")
     load = np.array([r.get("load_seconds", 0.0) for r in runs])
@@ -118,9 +112,7 @@ def main():
     if mc["mean"].shape != mi["mean"].shape:
         raise SystemExit("equal-error.py: our images and Mitsuba's differ in size")
 
-    c = 0.5 * (mc["mean"] + mi["mean"])
-    p99 = np.percentile(c[c > 0], 99)
-    lit = c >= 0.01 * p99
+    c, lit, _ = lit_pixels(mc["mean"], mi["mean"])
     mean_lit = float(c[lit].mean())
 
     for r in [mi] + others:

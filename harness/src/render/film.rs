@@ -409,9 +409,7 @@ mod tests {
             1e300,
             f64::MAX,
         ];
-        let half = 0.5_f64;
-        let mut up = half;
-        let mut down = half;
+        let (mut up, mut down) = (0.5_f64, 0.5_f64);
         for _ in 0..64 {
             values.extend([up, down]);
             up = f64::from_bits(up.to_bits() + 1);

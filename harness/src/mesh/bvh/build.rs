@@ -54,14 +54,13 @@ impl Bvh {
         };
         let ranges = subtree_ranges(&builder.pairs);
         let mut ray_nodes = collapse_sah(&builder.pairs, &ranges);
-        let (leaves, leaf_ids, at) = leaves(&mut ray_nodes, &tris, &normals, &builder.indices);
+        let (mut leaves, mut leaf_ids, at) =
+            leaves(&mut ray_nodes, &tris, &normals, &builder.indices);
         let mut nodes = collapse(&builder.pairs);
         relink(&mut nodes, &at);
         // The trees and packets grow by pushes: give back what the growth over-reserved.
-        let (mut leaves, mut leaf_ids) = (leaves, leaf_ids);
-        for v in [&mut nodes, &mut ray_nodes] {
-            v.shrink_to_fit();
-        }
+        nodes.shrink_to_fit();
+        ray_nodes.shrink_to_fit();
         leaves.shrink_to_fit();
         leaf_ids.shrink_to_fit();
         Self {
